@@ -1,0 +1,54 @@
+# escher: the two commands of the README are `make demo` and `make test`; both run `make setup`.
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+INTERFACES := $(wildcard escher_ws/src/escher_interfaces/msg/*.msg escher_ws/src/escher_interfaces/srv/*.srv) \
+              escher_ws/src/escher_interfaces/CMakeLists.txt escher_ws/src/escher_interfaces/package.xml
+PACKAGE_FILES := $(wildcard escher_ws/src/*/package.xml escher_ws/src/*/setup.cfg)
+# the tests isolate their own DDS domains; keep discovery on this machine
+export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
+
+.PHONY: setup demo test bench colcon clean
+
+setup: $(VENV)/.deps $(VENV)/.interfaces $(VENV)/.ament
+
+# Debian build tools for the rosidl build (present on most machines; installed when missing)
+$(VENV)/.tools:
+	@command -v cmake >/dev/null && command -v g++ >/dev/null || \
+	  (apt-get update -qq && apt-get install -y -qq cmake g++ >/dev/null)
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	@touch $@
+
+$(VENV)/.deps: pyproject.toml $(VENV)/.tools
+	$(PY) -m pip install -q --upgrade pip==26.3
+	$(PY) -m pip install -q -e '.[dev,build]'
+	@touch $@
+
+$(VENV)/.interfaces: $(VENV)/.deps $(INTERFACES) tools/build_interfaces.py
+	$(PY) tools/build_interfaces.py > build/interfaces.log 2>&1 || (mkdir -p build; cat build/interfaces.log; exit 1)
+	@touch $@
+
+$(VENV)/.ament: $(VENV)/.interfaces $(PACKAGE_FILES) tools/install_ament_index.py
+	$(PY) tools/install_ament_index.py
+	@touch $@
+
+demo: setup
+	$(VENV)/bin/escher demo
+
+test: setup
+	$(VENV)/bin/pytest -q -ra
+
+bench: setup
+	$(PY) tools/bench_physics.py
+	$(PY) tools/bench_controller.py
+
+# the same workspace built by colcon (a CI step shows the ROS layout is real)
+colcon: setup
+	rm -rf build/colcon && mkdir -p build/colcon
+	cd build/colcon && AMENT_PREFIX_PATH=$(CURDIR)/$(VENV) CMAKE_PREFIX_PATH=$(CURDIR)/$(VENV) \
+	  PATH=$(CURDIR)/$(VENV)/bin:$$PATH $(CURDIR)/$(VENV)/bin/colcon build --base-paths $(CURDIR)/escher_ws/src \
+	  --cmake-args -DPython3_EXECUTABLE=$(CURDIR)/$(PY) -DBUILD_TESTING=OFF
+
+clean:
+	rm -rf $(VENV) build

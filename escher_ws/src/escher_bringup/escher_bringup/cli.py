@@ -1,0 +1,42 @@
+"""The user command `escher`: one sub-command per module in escher_bringup.commands.
+
+Each module `escher_bringup.commands.<name>` defines
+    register(subparsers) -> None   # adds its parser(s), with set_defaults(func=run)
+and the chosen parser's `func(args) -> int` is the exit status.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+# sub-command modules, imported lazily so that `escher three-link` does not load rclpy
+COMMANDS = ("three_link", "launch", "estimate", "demo", "bag")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="escher", description="ESCHER whole-body control and friction estimation")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMANDS:
+        try:
+            module = importlib.import_module(f"escher_bringup.commands.{name}")
+        except ModuleNotFoundError as err:
+            if err.name != f"escher_bringup.commands.{name}":
+                raise
+            continue  # not built yet: the command is simply absent from --help
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    return int(args.func(args) or 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,20 @@
+# Progress and result of one friction estimation run (thesis Algorithm 1).
+# All forces in N, in the hand contact frame (z = surface normal, x-y tangential).
+uint8 RUNNING=0
+uint8 SUCCEEDED=1
+uint8 ABORTED=2
+std_msgs/Header header
+string hand            # "left" or "right"
+uint8 state            # RUNNING, SUCCEEDED or ABORTED
+float64 f_t_desired    # current tangential setpoint F_T,d
+float64 f_n_desired    # normal setpoint F_N,d
+float64 f_t            # measured tangential force F_T,m (eq. 5.3)
+float64 f_n            # measured normal force F_N,m (eq. 5.3)
+float64 mu             # running ratio F_T,m / F_N,m
+float64 mu_s           # estimate so far: F_T,max / F_N at the max (eq. 5.4)
+float64 f_t_max        # running maximum of F_T,m
+float64 f_n_at_max     # F_N,m at the running maximum
+float64 t_max          # time of the maximum since the start, s
+float64 elapsed        # time since the start, s
+bool slip_detected
+string message

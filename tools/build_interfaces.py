@@ -1,0 +1,63 @@
+"""Build escher_interfaces (rosidl, plain CMake) and install it into the venv prefix.
+
+Usage: python tools/build_interfaces.py   (run with the venv's python; `make setup` does)
+
+First repairs the known defect of the ROS message wheels (facts.md): their
+`*__rosidl_generator_pyExport.cmake` files name the wheel builder's Python and numpy include
+folders, and CMake refuses "non-existent path" includes. Rewriting them to this interpreter's
+folders is idempotent.
+"""
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+import sysconfig
+from pathlib import Path
+
+import numpy
+
+ROOT = Path(__file__).resolve().parents[1]
+SOURCE = ROOT / "escher_ws" / "src" / "escher_interfaces"
+BUILD = ROOT / "build" / "escher_interfaces"
+PREFIX = Path(sys.prefix)
+BUILDER_INCLUDE = re.compile(
+    r"/opt/python/cp311-cp311/(include/python3\.11|lib/python3\.11/site-packages/numpy/_core/include)")
+
+
+def repair_wheel_exports(prefix: Path) -> int:
+    """Point the message wheels' exported include folders at this interpreter; returns files changed."""
+    python_include = sysconfig.get_paths()["include"]
+    numpy_include = numpy.get_include()
+    changed = 0
+    for path in (prefix / "share").glob("*/cmake/*__rosidl_generator_pyExport.cmake"):
+        text = path.read_text()
+        fixed = BUILDER_INCLUDE.sub(
+            lambda m: python_include if m.group(1).startswith("include") else numpy_include, text)
+        if fixed != text:
+            path.write_text(fixed)
+            changed += 1
+    return changed
+
+
+def run(cmd: list[str], env: dict[str, str]) -> None:
+    print("+", " ".join(cmd), flush=True)
+    subprocess.run(cmd, check=True, env=env)
+
+
+def main() -> int:
+    print(f"repaired {repair_wheel_exports(PREFIX)} wheel export file(s)")
+    env = dict(os.environ, CMAKE_PREFIX_PATH=str(PREFIX), AMENT_PREFIX_PATH=str(PREFIX))
+    env["PATH"] = f"{PREFIX / 'bin'}:{env.get('PATH', '')}"
+    BUILD.mkdir(parents=True, exist_ok=True)
+    run(["cmake", "-S", str(SOURCE), "-B", str(BUILD), "-DBUILD_TESTING=OFF",
+         f"-DCMAKE_INSTALL_PREFIX={PREFIX}", f"-DPython3_EXECUTABLE={sys.executable}",
+         "-DCMAKE_BUILD_TYPE=Release"], env)
+    run(["cmake", "--build", str(BUILD), "-j", str(os.cpu_count() or 2)], env)
+    run(["cmake", "--install", str(BUILD)], env)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
