@@ -33,7 +33,6 @@ from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Bool
 from std_srvs.srv import SetBool
 
-from escher_core.sim.scenario import load_scenario
 from escher_core.sim.world import EscherWorld
 
 SENSOR_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
@@ -67,15 +66,16 @@ class CommsManager(Node):
         self.declare_parameter("command_timeout", 1.0)   # s of wall time before the controller is dropped
         self.declare_parameter("joint_hold", False)      # force stand-prep joint hold
         self.declare_parameter("duration", 0.0)          # s of sim time to run; 0 runs until shutdown
+        self.declare_parameter("ground_truth_rate", 100.0)  # Hz (at most the control rate)
+        self.declare_parameter("service_rate", 50.0)     # Hz of sim time at which services are served
         p = {name: self.get_parameter(name).value for name in
              ("scenario", "gui", "physics_rate", "control_rate", "lockstep", "command_timeout",
-              "joint_hold", "duration")}
+              "joint_hold", "duration", "ground_truth_rate", "service_rate")}
         if p["physics_rate"] <= 0 or p["control_rate"] <= 0 or p["control_rate"] > p["physics_rate"]:
             raise ValueError(f"need 0 < control_rate <= physics_rate, got control_rate={p['control_rate']} "
                              f"physics_rate={p['physics_rate']}")
         self.params = p
-        scenario = load_scenario(p["scenario"])
-        self.world = EscherWorld(scenario, gui=p["gui"], physics_rate=p["physics_rate"])
+        self.world = EscherWorld(p["scenario"], gui=p["gui"], physics_rate=p["physics_rate"])
         self.joint_names = list(self.world.joint_names)
         self.joint_index = {n: i for i, n in enumerate(self.joint_names)}
         self.substeps = max(1, int(round(p["physics_rate"] / p["control_rate"])))
@@ -99,7 +99,12 @@ class CommsManager(Node):
         self.pub_gt_sliding = {h: self.create_publisher(Bool, f"/ground_truth/{h}_hand/sliding", SENSOR_QOS)
                                for h in HANDS}
         self.pub_gt_com = self.create_publisher(PointStamped, "/ground_truth/com", SENSOR_QOS)
-        self.create_subscription(JointState, "/comms_manager/effort_commands", self.on_command, COMMAND_QOS)
+        # taken directly in the loop (poll_commands): far cheaper than an executor spin per tick
+        self.command_sub = self.create_subscription(JointState, "/comms_manager/effort_commands",
+                                                    self.on_command, COMMAND_QOS)
+        self.ground_truth_every = max(1, int(round(p["control_rate"] / max(p["ground_truth_rate"], 1e-9))))
+        self.spin_every = max(1, int(round(p["control_rate"] / max(p["service_rate"], 1e-9))))
+        self.tick = 0
         self.create_service(ApplyWrench, "~/apply_wrench", self.on_apply_wrench)
         self.create_service(SetBool, "~/set_joint_hold", self.on_set_joint_hold)
         self.get_logger().info(
@@ -119,6 +124,15 @@ class CommsManager(Node):
         if not self.controller_active and not self.forced_hold:
             self.controller_active = True
             self.get_logger().info("controller connected: leaving joint hold")
+
+    def poll_commands(self) -> None:
+        """Take every queued effort command without an executor spin."""
+        while True:
+            with self.command_sub.handle:
+                taken = self.command_sub.handle.take_message(JointState, False)
+            if taken is None:
+                return
+            self.on_command(taken[0])
 
     def validate_command(self, msg: JointState) -> tuple[np.ndarray | None, str]:
         """Efforts in world joint order, or None and why the command is malformed."""
@@ -162,7 +176,8 @@ class CommsManager(Node):
     def publish_sensors(self) -> None:
         t = to_time(self.world.time)
         self.pub_clock.publish(Clock(clock=t))
-        q, v, effort = self.world.state()
+        state = self.world.state()
+        q, v, effort = state.q, state.v, state.tau
 
         odom = Odometry()
         odom.header.stamp, odom.header.frame_id, odom.child_frame_id = t, "world", "pelvis"
@@ -180,31 +195,16 @@ class CommsManager(Node):
             fill_vector(msg.wrench.torque, torque)
             self.pub_ft[side].publish(msg)
 
-        specific_force, gyro, orientation = self.world.imu()
+        reading = self.world.imu()
         imu = Imu()
         imu.header.stamp, imu.header.frame_id = t, "pelvis_imu"
-        fill_vector(imu.linear_acceleration, specific_force)
-        fill_vector(imu.angular_velocity, gyro)
-        fill_quaternion(imu.orientation, orientation)
+        fill_vector(imu.linear_acceleration, reading.specific_force)
+        fill_vector(imu.angular_velocity, reading.angular_velocity)
+        fill_quaternion(imu.orientation, reading.orientation)
         self.pub_imu.publish(imu)
 
-        truth = self.world.ground_truth()
-        for hand in HANDS:
-            hand_truth = truth["hands"][hand]
-            w = WrenchStamped()
-            w.header.stamp, w.header.frame_id = t, f"{hand[0]}_palm"
-            fill_vector(w.wrench.force, hand_truth["force"])
-            fill_vector(w.wrench.torque, hand_truth["torque"])
-            self.pub_gt_wrench[hand].publish(w)
-            s = Vector3Stamped()
-            s.header.stamp, s.header.frame_id = t, "world"
-            fill_vector(s.vector, hand_truth["slip_velocity"])
-            self.pub_gt_slip[hand].publish(s)
-            self.pub_gt_sliding[hand].publish(Bool(data=bool(hand_truth["sliding"])))
-        com = PointStamped()
-        com.header.stamp, com.header.frame_id = t, "world"
-        fill_vector(com.point, truth["com"])
-        self.pub_gt_com.publish(com)
+        if self.tick % self.ground_truth_every == 0:
+            self.publish_ground_truth(t)
 
         # joint states last: a controller answers a tick once it has them
         js = JointState()
@@ -215,6 +215,25 @@ class CommsManager(Node):
         js.effort = effort.tolist()
         self.pub_joints.publish(js)
 
+    def publish_ground_truth(self, t: Time) -> None:
+        truth = self.world.ground_truth()
+        for hand in HANDS:
+            palm = truth.palms[hand]
+            w = WrenchStamped()
+            w.header.stamp, w.header.frame_id = t, f"{hand[0]}_palm"
+            fill_vector(w.wrench.force, palm.force)
+            fill_vector(w.wrench.torque, palm.torque)
+            self.pub_gt_wrench[hand].publish(w)
+            s = Vector3Stamped()
+            s.header.stamp, s.header.frame_id = t, f"{hand[0]}_palm"
+            fill_vector(s.vector, palm.slip_velocity)
+            self.pub_gt_slip[hand].publish(s)
+            self.pub_gt_sliding[hand].publish(Bool(data=bool(palm.sliding)))
+        com = PointStamped()
+        com.header.stamp, com.header.frame_id = t, "world"
+        fill_vector(com.point, truth.com)
+        self.pub_gt_com.publish(com)
+
     # --- the loop --------------------------------------------------------------------------
     def wait_for_command(self, executor: SingleThreadedExecutor, stamp_ns: int) -> np.ndarray | None:
         """Spin until the command answering `stamp_ns` arrives; None on timeout (controller dropped)."""
@@ -222,6 +241,8 @@ class CommsManager(Node):
         while rclpy.ok():
             if stamp_ns in self.pending:
                 return self.pending.pop(stamp_ns)
+            if self.forced_hold:
+                return None
             if not self.controller_active:
                 return None
             if time.monotonic() - self.last_command_wall > timeout:
@@ -229,7 +250,8 @@ class CommsManager(Node):
                 self.get_logger().warn(
                     f"no effort command for {timeout:.2f} s: controller dropped, robot back in joint hold")
                 return None
-            executor.spin_once(timeout_sec=0.002)
+            time.sleep(2e-5)
+            self.poll_commands()
         return None
 
     def run(self, executor: SingleThreadedExecutor) -> None:
@@ -239,7 +261,10 @@ class CommsManager(Node):
         while rclpy.ok() and (duration <= 0 or self.world.time - sim_start < duration - 1e-9):
             stamp_ns = int(round(self.world.time * 1e9))
             self.publish_sensors()
-            executor.spin_once(timeout_sec=0.0)
+            if self.tick % self.spin_every == 0:
+                executor.spin_once(timeout_sec=0.0)   # services, parameters
+            self.poll_commands()
+            self.tick += 1
             efforts = None
             if self.controller_active and not self.forced_hold:
                 if lockstep:

@@ -1,0 +1,69 @@
+"""The hand-force observer: eq. 5.3 applied tick by tick to the robot's own sensors."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from escher_core.friction.cog_acceleration import CogAcceleration
+from escher_core.friction.filters import LowPass
+from escher_core.friction.hand_force import (PALM_FRAMES, SENSOR_FRAMES, ground_force_on_foot,
+                                             hand_force_world, mass_below_joint, to_contact_frame)
+from escher_core.friction.ticks import SensorTick
+from escher_core.model.robot_model import RobotModel
+
+
+@dataclass(frozen=True)
+class ObserverConfig:
+    """Filter settings (thesis 5.4.1: low-pass filtered F/T data, Kalman-filtered IMU)."""
+
+    dt: float = 0.001                # s, sensor tick period
+    force_cutoff_hz: float = 5.0     # low-pass of the F/T forces
+    imu_std: float = 0.05            # m/s^2, IMU noise assumed by the Kalman filter
+    imu_jerk_std: float = 20.0       # m/s^3, the Kalman random-walk rate
+    kinematic_cutoff_hz: float = 10.0
+
+    def __post_init__(self):
+        if not self.dt > 0:
+            raise ValueError(f"observer dt must be > 0 s, got {self.dt}")
+
+
+class HandForceObserver:
+    """f_hand in the palm frame of `hand` from ankle F/T + CoG acceleration (eq. 5.3), N.
+
+    Never reads ground truth: only the sensor tick and the robot model.
+    """
+
+    def __init__(self, model: RobotModel, hand: str, config: ObserverConfig = ObserverConfig()):
+        if hand not in PALM_FRAMES:
+            raise ValueError(f"unknown hand '{hand}' (accepted: {', '.join(PALM_FRAMES)})")
+        self.model = model
+        self.hand = hand
+        self.palm_frame = PALM_FRAMES[hand]
+        self.foot_mass = {side: mass_below_joint(model.urdf_path, frame) for side, frame in SENSOR_FRAMES.items()}
+        self.force_filter = {side: LowPass(config.force_cutoff_hz, config.dt) for side in SENSOR_FRAMES}
+        self.cog = CogAcceleration(config.dt, config.imu_std, config.imu_jerk_std, config.kinematic_cutoff_hz)
+
+    def __call__(self, tick: SensorTick) -> np.ndarray:
+        m = self.model
+        m.update(tick.q, tick.v)
+        feet = []
+        for side, frame in SENSOR_FRAMES.items():
+            _, rotation = m.frame_placement(frame)
+            force = self.force_filter[side](tick.ft[side][0])
+            feet.append(ground_force_on_foot(force, rotation, self.foot_mass[side]))
+        imu_rotation = quaternion_to_matrix(tick.imu_orientation)
+        a_cog = self.cog(tick.specific_force, imu_rotation, m.vcom)
+        f_world = hand_force_world(m.mass, a_cog, feet)
+        _, palm_rotation = m.frame_placement(self.palm_frame)
+        return to_contact_frame(f_world, palm_rotation)
+
+
+def quaternion_to_matrix(xyzw: np.ndarray) -> np.ndarray:
+    """Rotation matrix of a unit quaternion (x, y, z, w)."""
+    x, y, z, w = np.asarray(xyzw, dtype=float) / np.linalg.norm(xyzw)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])

@@ -1,0 +1,74 @@
+"""Group the sensor messages of one sim tick (same header stamp) into a SensorTick.
+
+Live, the friction_estimator node feeds messages as they arrive; offline, the bag reader feeds
+the recorded ones; both get the same ticks in stamp order (offline replay == live).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from escher_core import messages
+
+# topic -> role in a tick
+SENSOR_TOPICS = {
+    "/joint_states": "joints",
+    "/pelvis/odom": "odom",
+    "/left_ankle_ft/wrench": "ft_left",
+    "/right_ankle_ft/wrench": "ft_right",
+    "/pelvis_imu/imu": "imu",
+}
+
+
+@dataclass
+class SensorTick:
+    """Everything the estimator reads at one tick; SI units, Pinocchio q/v convention."""
+
+    t: float                    # s, sim time
+    stamp_ns: int
+    q: np.ndarray
+    v: np.ndarray
+    ft: dict[str, tuple[np.ndarray, np.ndarray]]   # side -> (force N, torque N*m), sensor frame
+    specific_force: np.ndarray  # m/s^2, IMU frame
+    gyro: np.ndarray            # rad/s, IMU frame
+    imu_orientation: np.ndarray  # xyzw, IMU frame in the world
+
+
+class TickAssembler:
+    """Collects messages by stamp; `add()` returns the ticks completed by that message, in order.
+
+    A tick is complete when all five sensor topics have a message with its stamp. Older
+    incomplete ticks are dropped when a newer one completes (counted in `dropped`).
+    """
+
+    def __init__(self, joint_names: list[str]):
+        self.joint_names = list(joint_names)
+        self.partial: dict[int, dict[str, object]] = {}
+        self.dropped = 0
+        self.last_stamp = -1
+
+    def add(self, topic: str, msg) -> list[SensorTick]:
+        role = SENSOR_TOPICS.get(topic)
+        if role is None:
+            return []
+        stamp = messages.stamp_nanoseconds(msg)
+        if stamp <= self.last_stamp:
+            return []
+        parts = self.partial.setdefault(stamp, {})
+        parts[role] = msg
+        if len(parts) < len(SENSOR_TOPICS):
+            return []
+        for older in [s for s in self.partial if s < stamp]:
+            del self.partial[older]
+            self.dropped += 1
+        del self.partial[stamp]
+        self.last_stamp = stamp
+        return [self.build(stamp, parts)]
+
+    def build(self, stamp: int, parts: dict[str, object]) -> SensorTick:
+        q, v, _ = messages.robot_configuration(parts["odom"], parts["joints"], self.joint_names)
+        sf, gyro, orientation = messages.imu(parts["imu"])
+        return SensorTick(t=stamp * 1e-9, stamp_ns=stamp, q=q, v=v,
+                          ft={"left": messages.wrench(parts["ft_left"]), "right": messages.wrench(parts["ft_right"])},
+                          specific_force=sf, gyro=gyro, imu_orientation=orientation)

@@ -1,0 +1,131 @@
+"""The comms manager as a separate process over real DDS, robot in joint hold (issue 2, section 4)."""
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from escher_interfaces.srv import ApplyWrench
+from geometry_msgs.msg import WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu, JointState
+
+from rosgraph import NodeProcess, Probe, ros_env
+
+pytestmark = pytest.mark.dds
+DOMAIN = 61
+MASS = 77.0
+G = 9.81
+
+
+def t_of(msg) -> float:
+    return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+
+
+@pytest.fixture(scope="module")
+def graph():
+    with NodeProcess("escher_comms.comms_manager", DOMAIN, {"scenario": "standing"}) as comms:
+        with Probe(DOMAIN) as probe:
+            qos = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE)
+            got = {k: [] for k in ("clock", "joints", "lft", "rft", "imu", "odom")}
+            probe.node.create_subscription(Clock, "/clock", got["clock"].append, qos)
+            probe.node.create_subscription(JointState, "/joint_states", got["joints"].append, qos)
+            probe.node.create_subscription(WrenchStamped, "/left_ankle_ft/wrench", got["lft"].append, qos)
+            probe.node.create_subscription(WrenchStamped, "/right_ankle_ft/wrench", got["rft"].append, qos)
+            probe.node.create_subscription(Imu, "/pelvis_imu/imu", got["imu"].append, qos)
+            probe.node.create_subscription(Odometry, "/pelvis/odom", got["odom"].append, qos)
+            # let the robot settle in joint hold, then keep 1.5 s of sim
+            assert probe.spin_until(lambda: got["joints"] and t_of(got["joints"][-1]) > 1.0, 60), comms.output()
+            for values in got.values():
+                values.clear()
+            assert probe.spin_until(lambda: len(got["joints"]) > 1500, 60), comms.output()
+            yield comms, probe, got
+
+
+def test_clock_advances_monotonically(graph):
+    _, _, got = graph
+    clock = [c.clock.sec + c.clock.nanosec * 1e-9 for c in got["clock"]]
+    assert len(clock) > 1000
+    assert all(b > a for a, b in zip(clock, clock[1:]))
+
+
+def test_sensor_topics_arrive_with_frames_at_the_control_rate(graph):
+    _, _, got = graph
+    assert {m.header.frame_id for m in got["lft"]} == {"l_ankle_ft"}
+    assert {m.header.frame_id for m in got["rft"]} == {"r_ankle_ft"}
+    assert {m.header.frame_id for m in got["imu"]} == {"pelvis_imu"}
+    assert {(m.header.frame_id, m.child_frame_id) for m in got["odom"]} == {("world", "pelvis")}
+    assert len(got["joints"][0].name) == 38
+    assert len(got["joints"][0].position) == len(got["joints"][0].velocity) == len(got["joints"][0].effort) == 38
+    for key in ("joints", "lft", "rft", "imu", "odom"):
+        stamps = np.array([t_of(m) for m in got[key]])
+        assert np.median(np.diff(stamps)) == pytest.approx(0.001, abs=1e-6), key   # 1 kHz default
+
+
+def test_ankle_forces_carry_the_robot_weight(graph):
+    _, _, got = graph
+    n = min(len(got["lft"]), len(got["rft"]))
+    fz = np.array([got["lft"][i].wrench.force.z + got["rft"][i].wrench.force.z for i in range(n)])
+    assert np.mean(fz) == pytest.approx(MASS * G, rel=0.02)
+
+
+def test_imu_reads_plus_g_at_rest(graph):
+    _, _, got = graph
+    az = np.array([m.linear_acceleration.z for m in got["imu"]])
+    assert np.mean(az) == pytest.approx(9.81, abs=0.2)
+
+
+def joint_positions(got) -> np.ndarray:
+    return np.array(got["joints"][-1].position)
+
+
+@pytest.mark.parametrize("name,efforts", [
+    ("nan", lambda names: [math.nan] + [0.0] * (len(names) - 1)),
+    ("wrong length", lambda names: [0.0] * (len(names) - 3)),
+    ("unknown joint", None),
+])
+def test_malformed_effort_command_is_rejected_and_changes_nothing(graph, name, efforts):
+    comms, probe, got = graph
+    names = list(got["joints"][-1].name)
+    before = joint_positions(got)
+    pub = probe.node.create_publisher(JointState, "/comms_manager/effort_commands", 10)
+    cmd = JointState()
+    cmd.header.stamp = got["joints"][-1].header.stamp
+    if efforts is None:
+        cmd.name = names[:-1] + ["no_such_joint"]
+        cmd.effort = [300.0] * len(names)
+    else:
+        cmd.name = names
+        cmd.effort = efforts(names)
+    for _ in range(20):
+        pub.publish(cmd)
+        probe.spin_until(lambda: False, 0.02)
+    t0 = t_of(got["joints"][-1])
+    assert probe.spin_until(lambda: t_of(got["joints"][-1]) > t0 + 0.3, 30)
+    assert comms.alive()
+    assert np.max(np.abs(joint_positions(got) - before)) < 2e-3
+    assert "effort command dropped" in comms.output()
+    probe.node.destroy_publisher(pub)
+
+
+def test_disturbance_service_validates_the_link(graph):
+    _, probe, _ = graph
+    req = ApplyWrench.Request(link="no_such_link", duration=0.1)
+    req.wrench.force.y = 40.0
+    res = probe.call(ApplyWrench, "/comms_manager/apply_wrench", req)
+    assert not res.success and "no_such_link" in res.message
+    req = ApplyWrench.Request(link="pelvis", duration=-1.0)
+    res = probe.call(ApplyWrench, "/comms_manager/apply_wrench", req)
+    assert not res.success and "duration" in res.message
+
+
+def test_unknown_scenario_exits_with_a_message():
+    out = subprocess.run([sys.executable, "-m", "escher_comms.comms_manager", "--ros-args", "-p",
+                          "scenario:=no_such_place"], capture_output=True, text=True, timeout=60,
+                         env=ros_env(DOMAIN + 1))
+    assert out.returncode != 0
+    assert "no_such_place" in out.stderr and "Traceback" not in out.stderr
