@@ -15,6 +15,7 @@ Services: ~/apply_wrench (escher_interfaces/ApplyWrench), ~/set_joint_hold (std_
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 import time
@@ -33,6 +34,7 @@ from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Bool
 from std_srvs.srv import SetBool
 
+from escher_core.sim.scenario import Scenario, load_scenario
 from escher_core.sim.world import EscherWorld
 
 SENSOR_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
@@ -55,6 +57,21 @@ def fill_quaternion(target, xyzw) -> None:
     target.x, target.y, target.z, target.w = (float(v) for v in xyzw)
 
 
+def scenario_with_overrides(p: dict) -> Scenario:
+    """The scenario file, with the box friction overridden by the box_mu_s / box_mu_k parameters."""
+    scenario = load_scenario(p["scenario"])
+    mu_s, mu_k = float(p["box_mu_s"]), float(p["box_mu_k"])
+    if mu_s <= 0 and mu_k <= 0:
+        return scenario
+    if scenario.box is None:
+        raise ValueError(f"scenario '{scenario.name}' has no box: box_mu_s/box_mu_k cannot apply")
+    mu_s = mu_s if mu_s > 0 else scenario.box.mu_s
+    mu_k = mu_k if mu_k > 0 else scenario.box.mu_k
+    if not (math.isfinite(mu_s) and math.isfinite(mu_k)) or mu_k > mu_s:
+        raise ValueError(f"box friction needs finite 0 < mu_k <= mu_s, got mu_s={mu_s} mu_k={mu_k}")
+    return dataclasses.replace(scenario, box=dataclasses.replace(scenario.box, mu_s=mu_s, mu_k=mu_k))
+
+
 class CommsManager(Node):
     def __init__(self) -> None:
         super().__init__("comms_manager")
@@ -65,17 +82,19 @@ class CommsManager(Node):
         self.declare_parameter("lockstep", True)
         self.declare_parameter("command_timeout", 1.0)   # s of wall time before the controller is dropped
         self.declare_parameter("joint_hold", False)      # force stand-prep joint hold
+        self.declare_parameter("box_mu_s", 0.0)           # > 0 overrides the scenario's box mu_s
+        self.declare_parameter("box_mu_k", 0.0)           # > 0 overrides the scenario's box mu_k
         self.declare_parameter("duration", 0.0)          # s of sim time to run; 0 runs until shutdown
         self.declare_parameter("ground_truth_rate", 100.0)  # Hz (at most the control rate)
         self.declare_parameter("service_rate", 50.0)     # Hz of sim time at which services are served
         p = {name: self.get_parameter(name).value for name in
              ("scenario", "gui", "physics_rate", "control_rate", "lockstep", "command_timeout",
-              "joint_hold", "duration", "ground_truth_rate", "service_rate")}
+              "joint_hold", "duration", "ground_truth_rate", "service_rate", "box_mu_s", "box_mu_k")}
         if p["physics_rate"] <= 0 or p["control_rate"] <= 0 or p["control_rate"] > p["physics_rate"]:
             raise ValueError(f"need 0 < control_rate <= physics_rate, got control_rate={p['control_rate']} "
                              f"physics_rate={p['physics_rate']}")
         self.params = p
-        self.world = EscherWorld(p["scenario"], gui=p["gui"], physics_rate=p["physics_rate"])
+        self.world = EscherWorld(scenario_with_overrides(p), gui=p["gui"], physics_rate=p["physics_rate"])
         self.joint_names = list(self.world.joint_names)
         self.joint_index = {n: i for i, n in enumerate(self.joint_names)}
         self.substeps = max(1, int(round(p["physics_rate"] / p["control_rate"])))

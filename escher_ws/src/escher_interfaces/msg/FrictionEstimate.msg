@@ -17,4 +17,12 @@ float64 f_n_at_max     # F_N,m at the running maximum
 float64 t_max          # time of the maximum since the start, s
 float64 elapsed        # time since the start, s
 bool slip_detected
+string phase           # "estimating", "ramp_down", "done", "aborted"
 string message
+# the request, so that a recorded run can be re-estimated offline (escher bag estimate)
+float64 start_time     # s, sim time of the run's first sensor tick
+float64 step           # k, N
+float64 step_period    # s
+float64 hold_time      # s
+float64 max_tangential_force   # N
+string direction

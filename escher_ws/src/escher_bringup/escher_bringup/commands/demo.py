@@ -1,0 +1,118 @@
+"""`escher demo`: the whole story headless (thesis 5.4).
+
+Launch the graph, Stand Prep -> Stand -> Stand Manipulate, the right palm to the box top,
+Multi-Contact loaded to F_N,d, estimate mu_s (Algorithm 1 from the ankle sensors), widen the
+controller's friction cone with it, leave the contact, stop. Prints one JSON object with --json.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+from escher_bringup.commands.estimate import add_estimate_arguments, estimate_request, print_progress
+from escher_bringup.commands.launch import graph_nodes
+from escher_bringup.commands.validate import finite_positive
+from escher_core import paths
+from escher_core.friction.plot import plot_run, record_of
+from escher_core.sim.posture import HAND_ON_BOX, NOMINAL_STANCE
+
+
+def say(text: str) -> None:
+    print(f"[demo] {text}", file=sys.stderr, flush=True)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("demo", help="headless: stand, hand on the box, estimate friction, widen the cone")
+    p.add_argument("--mu-s", type=finite_positive("--mu-s"), default=0.5, help="box static friction (default 0.5)")
+    p.add_argument("--mu-k", type=finite_positive("--mu-k"), default=0.4, help="box kinetic friction (default 0.4)")
+    add_estimate_arguments(p)
+    p.add_argument("--record", metavar="PATH", help="record the run to this MCAP bag")
+    p.add_argument("--plot", metavar="PNG", default=str(paths.repo_root() / "build" / "demo" / "estimate.png"),
+                   help="plot of F_T, F_N and mu over time (default build/demo/estimate.png)")
+    p.set_defaults(func=run)
+
+
+def move_arm(client, start: dict, goal: dict, duration: float) -> None:
+    """Joint teleop of the arm: a smooth (min-jerk) posture trajectory over `duration` s of sim time."""
+    t0 = client.sim_time
+    while True:
+        s = min(1.0, (client.sim_time - t0) / duration)
+        blend = 10 * s**3 - 15 * s**4 + 6 * s**5
+        client.publish_posture({n: start[n] + blend * (goal[n] - start[n]) for n in goal})
+        if s >= 1.0:
+            return
+        client.spin_until(lambda: False, 0.05)
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.mu_k > args.mu_s:
+        print("escher demo: --mu-k must not exceed --mu-s", file=sys.stderr)
+        return 2
+    from escher_bringup.client import GraphClient, GraphError
+    from escher_bringup.graph import Graph
+
+    wall0 = time.monotonic()
+    nodes = graph_nodes("box", args.record, mu_s=args.mu_s, mu_k=args.mu_k)
+    with Graph(nodes) as graph, GraphClient("escher_demo") as client:
+        try:
+            say("starting comms_manager, momentum_controller, motion_manager, friction_estimator")
+            if not client.spin_until(lambda: client.motion_state is not None or graph.dead(), 120):
+                raise GraphError("no /motion_manager/state within 120 s")
+            if graph.dead():
+                raise GraphError(f"{graph.dead()} exited: see build/logs/")
+            steps = [("stand", None), ("stand_manipulate", None)]
+            for behavior, _ in steps:
+                if client.motion_state.behavior != behavior:
+                    res = client.set_behavior(behavior)
+                    if not res.success:
+                        raise GraphError(f"set_behavior {behavior}: {res.message}")
+                    say(f"behavior -> {behavior}")
+                client.wait_sim(1.5)
+            say("right palm to the box top (joint teleop)")
+            move_arm(client, NOMINAL_STANCE, HAND_ON_BOX, 3.0)
+            client.wait_sim(1.0)
+            res = client.set_contact("right", True, args.normal_force)
+            if not res.success:
+                raise GraphError(f"set_contact right: {res.message}")
+            if not client.wait_behavior("multi_contact", 60):
+                raise GraphError("the motion manager did not enter multi_contact")
+            say(f"multi-contact: loading the right hand to {args.normal_force} N")
+            client.wait_sim(2.5)
+            mu_before = client.get_parameter("momentum_controller", "friction.right_hand")
+            say(f"estimating (controller friction.right_hand = {mu_before})")
+            response = client.estimate(estimate_request(args), on_progress=print_progress)
+            print(file=sys.stderr)
+            say(response.message)
+            mu_after = client.get_parameter("momentum_controller", "friction.right_hand")
+            records = [record_of(m) for m in client.progress]
+            if records and args.plot:
+                plot_run(records, args.plot, mu_s_true=args.mu_s,
+                         title=f"ESCHER friction estimate: F_N,d {args.normal_force} N, k {args.step} N")
+                say(f"plot: {args.plot}")
+            client.set_contact("right", False)
+            client.wait_sim(1.5)
+            fell = client.motion_state is not None and client.motion_state.behavior == "fall"
+        except GraphError as err:
+            print(f"escher demo: {err}", file=sys.stderr)
+            return 1
+    mu = float(response.mu_s)
+    out = {
+        "success": bool(response.success), "mu_s_estimate": mu, "mu_s_true": args.mu_s, "mu_k_true": args.mu_k,
+        "error_percent": 100.0 * (mu - args.mu_s) / args.mu_s if math.isfinite(mu) else math.nan,
+        "f_t_max": float(response.f_t_max), "f_n_at_max": float(response.f_n_at_max),
+        "duration_s": float(response.duration), "controller_mu_before": mu_before,
+        "controller_mu_after": mu_after, "normal_force": args.normal_force, "step": args.step,
+        "fell": fell, "wall_time_s": time.monotonic() - wall0, "message": response.message,
+        "plot": args.plot, "bag": args.record,
+    }
+    if args.json:
+        print(json.dumps(out))
+    else:
+        for key, value in out.items():
+            print(f"{key:22s} {value}")
+    return 0 if response.success and not fell else 1
+

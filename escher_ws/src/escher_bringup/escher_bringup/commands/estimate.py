@@ -1,0 +1,59 @@
+"""`escher estimate`: call the friction estimation service on a running graph, with progress."""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from escher_bringup.commands.validate import finite_nonnegative, finite_positive
+
+
+def add_estimate_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--hand", choices=("left", "right"), default="right")
+    p.add_argument("--normal-force", type=finite_positive("--normal-force"), default=15.0,
+                   help="F_N,d in N (default 15)")
+    p.add_argument("--step", type=finite_positive("--step"), default=0.5, help="k in N (default 0.5)")
+    p.add_argument("--period", type=finite_positive("--period"), default=1.0, help="step period in s (default 1)")
+    p.add_argument("--hold-time", type=finite_nonnegative("--hold-time"), default=3.5,
+                   help="s the maximum must stay highest (default 3.5, thesis 5.4.3)")
+    p.add_argument("--max-tangential-force", type=finite_positive("--max-tangential-force"), default=30.0,
+                   help="N (default 30)")
+    p.add_argument("--direction", choices=("x", "-x", "y", "-y"), default="y",
+                   help="tangential axis of the palm frame (default y, thesis 5.4.1)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def estimate_request(args: argparse.Namespace):
+    from escher_interfaces.srv import EstimateFriction
+    return EstimateFriction.Request(hand=args.hand, normal_force=args.normal_force, step=args.step,
+                                    step_period=args.period, hold_time=args.hold_time,
+                                    max_tangential_force=args.max_tangential_force, direction=args.direction)
+
+
+def print_progress(msg) -> None:
+    mu_s = f"{msg.mu_s:.3f}" if math.isfinite(msg.mu_s) else "  -  "
+    print(f"\r  t {msg.elapsed:6.2f} s  F_T,d {msg.f_t_desired:5.2f} N  F_T {msg.f_t:6.2f} N  "
+          f"F_N {msg.f_n:6.2f} N  mu_s {mu_s}  {msg.phase:10s}", end="", file=sys.stderr, flush=True)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("estimate", help="estimate the hand's static friction on a running graph")
+    add_estimate_arguments(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from escher_bringup.client import GraphClient, GraphError
+    with GraphClient("escher_estimate") as client:
+        try:
+            response = client.estimate(estimate_request(args), on_progress=print_progress)
+        except GraphError as err:
+            print(f"escher estimate: {err}", file=sys.stderr)
+            return 1
+    print(file=sys.stderr)
+    out = {"success": bool(response.success), "mu_s_estimate": float(response.mu_s),
+           "f_t_max": float(response.f_t_max), "f_n_at_max": float(response.f_n_at_max),
+           "duration_s": float(response.duration), "message": response.message}
+    print(json.dumps(out) if args.json else "\n".join(f"{k:14s} {v}" for k, v in out.items()))
+    return 0 if response.success else 1

@@ -1,0 +1,115 @@
+"""Start the escher node graph as separate processes (what a launch file does on a full ROS install).
+
+There is no ros2 launch on PyPI; `Graph` starts each node executable as its own process with
+`--ros-args` parameters, prefixes and collects their output, and stops them all on exit
+(SIGINT first, as ros2 launch does, then SIGKILL).
+"""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from escher_core import paths
+
+# node name -> python module with main()
+NODES = {
+    "comms_manager": "escher_comms.comms_manager",
+    "momentum_controller": "escher_control.momentum_controller",
+    "motion_manager": "escher_motion.motion_manager",
+    "friction_estimator": "escher_friction.friction_estimator",
+    "bag_recorder": "escher_bringup.bag_recorder",
+}
+
+
+def ros_args(params: dict, params_file: Path | None = None) -> list[str]:
+    args = ["--ros-args"]
+    if params_file is not None and params_file.is_file():
+        args += ["--params-file", str(params_file)]
+    for key, value in params.items():
+        if isinstance(value, bool):
+            value = "true" if value else "false"
+        elif isinstance(value, (list, tuple)):
+            value = "[" + ",".join(f"'{v}'" if isinstance(v, str) else str(v) for v in value) + "]"
+        args += ["-p", f"{key}:={value}"]
+    return args
+
+
+@dataclass
+class NodeSpec:
+    name: str
+    params: dict = field(default_factory=dict)
+
+
+class Graph:
+    """The node processes of one run; a context manager."""
+
+    def __init__(self, nodes: list[NodeSpec], log_dir: Path | None = None, echo: bool = False,
+                 env: dict[str, str] | None = None):
+        self.nodes = nodes
+        self.log_dir = log_dir or paths.repo_root() / "build" / "logs"
+        self.echo = echo
+        self.env = dict(env or os.environ)
+        self.env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        self.env["PYTHONUNBUFFERED"] = "1"
+        self.procs: dict[str, subprocess.Popen] = {}
+        self.threads: list[threading.Thread] = []
+
+    def command(self, spec: NodeSpec) -> list[str]:
+        if spec.name not in NODES:
+            raise ValueError(f"unknown node '{spec.name}' (known: {', '.join(NODES)})")
+        params_file = paths.config(f"{spec.name}.yaml")
+        return [sys.executable, "-m", NODES[spec.name]] + ros_args(spec.params, params_file)
+
+    def start(self) -> "Graph":
+        self.log_dir.mkdir(parents=True, exist_ok=True)
+        for spec in self.nodes:
+            log = open(self.log_dir / f"{spec.name}.log", "w")
+            proc = subprocess.Popen(self.command(spec), env=self.env, stdout=subprocess.PIPE,
+                                    stderr=subprocess.STDOUT, text=True, bufsize=1)
+            self.procs[spec.name] = proc
+            thread = threading.Thread(target=self._pump, args=(spec.name, proc, log), daemon=True)
+            thread.start()
+            self.threads.append(thread)
+        return self
+
+    def _pump(self, name: str, proc: subprocess.Popen, log) -> None:
+        for line in proc.stdout:
+            log.write(line)
+            log.flush()
+            if self.echo:
+                sys.stderr.write(f"[{name}] {line}")
+        log.close()
+
+    def dead(self) -> list[str]:
+        """Names of the nodes whose process has exited."""
+        return [name for name, proc in self.procs.items() if proc.poll() is not None]
+
+    def log(self, name: str) -> str:
+        path = self.log_dir / f"{name}.log"
+        return path.read_text() if path.exists() else ""
+
+    def stop(self, timeout: float = 15.0) -> None:
+        # the recorder last, so that it records the others' final messages
+        order = sorted(self.procs, key=lambda n: n == "bag_recorder")
+        for name in order:
+            proc = self.procs[name]
+            if proc.poll() is None:
+                proc.send_signal(signal.SIGINT)
+            try:
+                proc.wait(timeout)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait(5)
+        for thread in self.threads:
+            thread.join(2)
+
+    def __enter__(self) -> "Graph":
+        return self.start()
+
+    def __exit__(self, *exc) -> None:
+        self.stop()

@@ -1,0 +1,153 @@
+"""One friction estimation run on ESCHER (thesis 5.4): Algorithm 1 driven by the eq. 5.3 observer.
+
+`EstimationRun.step(tick)` is called once per sensor tick, live or offline. It returns the hand
+wrench setpoint to send to the controller, [0, F_T,d, F_N,d] along the chosen tangential axis of
+the palm frame (thesis Algorithm 1 line 5), and the progress. After Algorithm 1 ends, F_T,d is
+ramped back to 0 before the run reports done.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from escher_core.estimation.algorithm1 import FrictionApproximation, FrictionResult
+from escher_core.friction.observer import HandForceObserver, ObserverConfig
+from escher_core.friction.ticks import SensorTick
+from escher_core.model.robot_model import RobotModel
+
+HANDS = ("left", "right")
+DIRECTIONS = {"x": np.array([1.0, 0.0, 0.0]), "-x": np.array([-1.0, 0.0, 0.0]),
+              "y": np.array([0.0, 1.0, 0.0]), "-y": np.array([0.0, -1.0, 0.0])}
+
+
+@dataclass(frozen=True)
+class EstimationRequest:
+    """The EstimateFriction request with defaults applied; validate() says what is wrong."""
+
+    hand: str = "right"
+    normal_force: float = 15.0          # N, F_N,d
+    step: float = 0.5                   # N, k
+    step_period: float = 1.0            # s
+    hold_time: float = 3.5              # s (thesis 5.4.3)
+    max_tangential_force: float = 30.0  # N
+    direction: str = "y"
+    timeout: float = 120.0              # s of sim time
+    ramp_down_time: float = 1.0         # s to bring F_T back to 0
+
+    @classmethod
+    def from_service(cls, hand, normal_force, step, step_period, hold_time, max_tangential_force,
+                     direction, **defaults) -> "EstimationRequest":
+        """Service fields where 0 / negative / empty select the defaults (EstimateFriction.srv)."""
+        base = cls(**defaults)
+        return cls(hand=hand, normal_force=normal_force, step=step,
+                   step_period=step_period if step_period != 0 else base.step_period,
+                   hold_time=hold_time if hold_time >= 0 or math.isnan(hold_time) else base.hold_time,
+                   max_tangential_force=max_tangential_force if max_tangential_force != 0 else base.max_tangential_force,
+                   direction=direction or base.direction, timeout=base.timeout,
+                   ramp_down_time=base.ramp_down_time)
+
+    def validate(self) -> str:
+        """'' when the request is acceptable, else what is wrong and what is accepted."""
+        if self.hand not in HANDS:
+            return f"unknown hand '{self.hand}' (accepted: left, right)"
+        checks = [("normal_force", self.normal_force, "> 0 N"), ("step", self.step, "> 0 N"),
+                  ("step_period", self.step_period, "> 0 s"), ("max_tangential_force",
+                                                               self.max_tangential_force, "> 0 N")]
+        for name, value, accepted in checks:
+            if not math.isfinite(value) or value <= 0:
+                return f"{name} = {value} is not accepted: it must be finite and {accepted}"
+        if not math.isfinite(self.hold_time) or self.hold_time < 0:
+            return f"hold_time = {self.hold_time} is not accepted: it must be finite and >= 0 s"
+        if self.step > self.max_tangential_force:
+            return f"step {self.step} N exceeds max_tangential_force {self.max_tangential_force} N"
+        if self.direction not in DIRECTIONS:
+            return f"unknown direction '{self.direction}' (accepted: {', '.join(DIRECTIONS)})"
+        return ""
+
+
+@dataclass
+class Progress:
+    t: float
+    elapsed: float
+    f_t_desired: float
+    f_n_desired: float
+    f_t: float
+    f_n: float
+    mu: float
+    mu_s: float
+    f_t_max: float
+    f_n_at_max: float
+    t_max: float
+    slip_detected: bool
+    phase: str                       # "estimating", "ramp_down", "done"
+
+
+@dataclass
+class RunOutput:
+    setpoint: np.ndarray             # (3,) N, palm frame
+    progress: Progress
+    done: bool
+    result: FrictionResult | None = None
+    samples: list = field(default_factory=list)
+
+
+class EstimationRun:
+    """Algorithm 1 + eq. 5.3 for one request; `t0` is the sim time of the first tick (s)."""
+
+    def __init__(self, model: RobotModel, request: EstimationRequest, t0: float,
+                 observer_config: ObserverConfig = ObserverConfig()):
+        problem = request.validate()
+        if problem:
+            raise ValueError(problem)
+        self.request = request
+        self.t0 = t0
+        self.axis = DIRECTIONS[request.direction]
+        self.observer = HandForceObserver(model, request.hand, observer_config)
+        self.algorithm = FrictionApproximation(
+            request.normal_force, request.step, period=request.step_period, hold_time=request.hold_time,
+            max_tangential_force=request.max_tangential_force, timeout=request.timeout, t0=t0)
+        self.result: FrictionResult | None = None
+        self.t_end: float | None = None
+        self.f_t_at_end = 0.0
+
+    def setpoint(self, f_t: float) -> np.ndarray:
+        """Algorithm 1 line 5: f_e,d = [F_T,d along the axis, F_N,d along z] (palm frame, N)."""
+        return f_t * self.axis + np.array([0.0, 0.0, self.request.normal_force])
+
+    def step(self, tick: SensorTick) -> RunOutput:
+        f = self.observer(tick)
+        f_t, f_n = float(f @ self.axis), float(f[2])
+        alg = self.algorithm
+        if self.result is None:
+            if alg.update(tick.t, f_t, f_n):
+                self.result = alg.result
+                self.t_end = tick.t
+                self.f_t_at_end = alg.setpoint
+        if self.result is None:
+            phase, f_t_d = "estimating", alg.setpoint
+        else:
+            fraction = (tick.t - self.t_end) / max(self.request.ramp_down_time, 1e-9)
+            phase = "ramp_down" if fraction < 1.0 else "done"
+            f_t_d = self.f_t_at_end * max(0.0, 1.0 - fraction)
+        f_t_max = alg.result.f_t_max if alg.done else alg._f_t_max
+        f_n_at_max = alg.result.f_n_at_max if alg.done else alg._f_n_at_max
+        t_max = alg.result.t_max if alg.done else alg._t_max
+        mu_s = f_t_max / f_n_at_max if math.isfinite(f_n_at_max) and f_n_at_max > 0 else math.nan
+        progress = Progress(
+            t=tick.t, elapsed=tick.t - self.t0, f_t_desired=f_t_d, f_n_desired=self.request.normal_force,
+            f_t=f_t, f_n=f_n, mu=f_t / f_n if f_n > 1e-6 else math.nan, mu_s=mu_s, f_t_max=f_t_max,
+            f_n_at_max=f_n_at_max, t_max=t_max - self.t0 if math.isfinite(t_max) else math.nan,
+            slip_detected=bool(self.result.slip_detected) if self.result else bool(alg._slip_pending),
+            phase=phase)
+        return RunOutput(self.setpoint(f_t_d), progress, phase == "done", self.result)
+
+
+def result_summary(result: FrictionResult, t0: float) -> dict:
+    """The JSON-able result of a run (the keys of the live service result and `escher bag estimate`)."""
+    d = asdict(result)
+    d.pop("measurements", None)
+    d["t_max"] = result.t_max - t0 if math.isfinite(result.t_max) else math.nan
+    d["success"] = bool(result.slip_detected and math.isfinite(result.mu_s))
+    return d
