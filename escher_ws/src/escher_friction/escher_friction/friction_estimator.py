@@ -150,14 +150,13 @@ class FrictionEstimator(Node):
         self.finished.set()
 
     def on_estimate(self, request, response):
-        req = EstimationRequest.from_service(
-            request.hand, request.normal_force, request.step, request.step_period, request.hold_time,
-            request.max_tangential_force, request.direction,
+        defaults = EstimationRequest(
             step_period=float(self.get_parameter("default_step_period").value),
             hold_time=float(self.get_parameter("default_hold_time").value),
             max_tangential_force=float(self.get_parameter("default_max_tangential_force").value),
             timeout=float(self.get_parameter("timeout").value),
             ramp_down_time=float(self.get_parameter("ramp_down_time").value))
+        req = EstimationRequest.from_service(request, defaults)
         problem = req.validate()
         if not problem and not self.hand_in_contact(req.hand):
             state = self.motion_state.behavior if self.motion_state else "unknown (no /motion_manager/state yet)"

@@ -37,16 +37,17 @@ class EstimationRequest:
     ramp_down_time: float = 1.0         # s to bring F_T back to 0
 
     @classmethod
-    def from_service(cls, hand, normal_force, step, step_period, hold_time, max_tangential_force,
-                     direction, **defaults) -> "EstimationRequest":
-        """Service fields where 0 / negative / empty select the defaults (EstimateFriction.srv)."""
-        base = cls(**defaults)
-        return cls(hand=hand, normal_force=normal_force, step=step,
-                   step_period=step_period if step_period != 0 else base.step_period,
-                   hold_time=hold_time if hold_time >= 0 or math.isnan(hold_time) else base.hold_time,
-                   max_tangential_force=max_tangential_force if max_tangential_force != 0 else base.max_tangential_force,
-                   direction=direction or base.direction, timeout=base.timeout,
-                   ramp_down_time=base.ramp_down_time)
+    def from_service(cls, request, defaults: "EstimationRequest") -> "EstimationRequest":
+        """An EstimateFriction request (attributes as in the .srv); a step_period or
+        max_tangential_force of 0, a negative hold_time or an empty direction selects the default."""
+        hold = request.hold_time
+        return cls(hand=request.hand, normal_force=request.normal_force, step=request.step,
+                   step_period=request.step_period if request.step_period != 0 else defaults.step_period,
+                   hold_time=hold if (hold >= 0 or math.isnan(hold)) else defaults.hold_time,
+                   max_tangential_force=(request.max_tangential_force if request.max_tangential_force != 0
+                                         else defaults.max_tangential_force),
+                   direction=request.direction or defaults.direction, timeout=defaults.timeout,
+                   ramp_down_time=defaults.ramp_down_time)
 
     def validate(self) -> str:
         """'' when the request is acceptable, else what is wrong and what is accepted."""
