@@ -47,8 +47,9 @@ def test_console_scripts_match_the_ros_packages():
 
 
 @pytest.mark.parametrize("pkg,exe,target", all_executables())
-def test_ros2_run_finds_and_starts_each_executable(pkg, exe, target):
-    """<prefix>/lib/<pkg>/<exe> exists and runs: a bad parameter makes the node exit with a message."""
+def test_ros2_run_finds_and_starts_each_executable(pkg, exe, target, monkeypatch):
+    """<prefix>/lib/<pkg>/<exe> exists and runs (the module imports; `escher --help` answers)."""
+    monkeypatch.setenv("AMENT_PREFIX_PATH", str(PREFIX))
     path = Path(get_package_prefix(pkg)) / "lib" / pkg / exe
     assert path.is_file() and os.access(path, os.X_OK)
     assert (PREFIX / "bin" / exe).is_file()

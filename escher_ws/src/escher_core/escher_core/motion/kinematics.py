@@ -1,0 +1,46 @@
+"""MotionInputs from the robot state: DCM, support points, palm positions and speeds (Pinocchio,
+through escher_core.model.RobotModel). No rclpy.
+
+q, v in Pinocchio's free-flyer convention (docs/architecture.md); see escher_core.messages for
+turning /pelvis/odom + /joint_states into q, v.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from escher_core.model import RobotModel
+from escher_core.motion.manager import HAND_CONTACT_NAME, MotionInputs
+from escher_core.motion.support import dcm
+
+FOOT_CONTACTS = ("left_foot", "right_foot")
+
+
+class MotionKinematics:
+    """Computes the motion manager's inputs from (q, v) with the robot model."""
+
+    def __init__(self, model: RobotModel | None = None):
+        self.model = model if model is not None else RobotModel()
+        self.gravity = float(np.linalg.norm(self.model.gravity)) or 9.81
+        missing = [n for n in (*FOOT_CONTACTS, *HAND_CONTACT_NAME.values()) if n not in self.model.contacts]
+        if missing:
+            raise ValueError(f"robot model lacks contacts {missing}")
+
+    @property
+    def joint_names(self) -> list[str]:
+        return self.model.joint_names
+
+    def inputs(self, q: np.ndarray, v: np.ndarray) -> MotionInputs:
+        """One tick of inputs. DCM: xi = c + c_dot / omega, omega = sqrt(g / (c_z - z_ground)), with
+        z_ground the mean height of the sole corners; palm speeds = |linear velocity| of the palm
+        frame in the world (m/s)."""
+        m = self.model
+        m.update(q, v)
+        feet = np.vstack([m.contact_points_world(n) for n in FOOT_CONTACTS])
+        ground = float(np.mean(feet[:, 2]))
+        xi = dcm(m.com, m.vcom, ground, self.gravity)
+        hand_points, hand_speeds = {}, {}
+        for hand, name in HAND_CONTACT_NAME.items():
+            hand_points[hand] = m.contact_pose[name][0].copy()
+            hand_speeds[hand] = float(np.linalg.norm(m.contact_vel[name][:3]))
+        return MotionInputs(dcm=xi, support_points=feet, hand_points=hand_points,
+                            hand_speeds=hand_speeds, base_orientation=np.asarray(q[3:7], dtype=float))

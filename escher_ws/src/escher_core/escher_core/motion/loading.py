@@ -1,0 +1,77 @@
+"""Slow loading and deloading of a hand contact (thesis 4.3.2).
+
+A hand contact has a normal-force setpoint F_N (N, along the palm contact normal) and a contact
+weight w in [0, 1]. Loading ramps w from 0 to 1 and F_N from 0 to the target, each over at least
+`ramp_time` s, F_N never faster than the arm force-rate limit; deloading ramps F_N to 0 with w
+following it down, so the contact is dropped only once it carries no force.
+"""
+from __future__ import annotations
+
+LOADING, LOADED, DELOADING, RELEASED = "loading", "loaded", "deloading", "released"
+
+
+class HandLoad:
+    """The loading ramp of one hand. Times in s, forces in N."""
+
+    def __init__(self, hand: str, target_force: float, ramp_time: float, max_force_rate: float):
+        self.hand = hand
+        self.ramp_time = float(ramp_time)
+        self.max_force_rate = float(max_force_rate)
+        self.force = 0.0
+        self.weight = 0.0
+        self.phase = LOADING
+        self.target_force = 0.0
+        self._force_rate = 0.0
+        self._started = False        # the ramp starts on the first advance() after creation
+        self._deload_from = (0.0, 0.0)
+        self.retarget(target_force)
+
+    def _set_force_goal(self, goal: float) -> None:
+        """F_N rate: the whole change over ramp_time, capped by the arm force-rate limit."""
+        delta = abs(goal - self.force)
+        self._force_rate = min(self.max_force_rate, delta / self.ramp_time) if delta > 0 else 0.0
+
+    def retarget(self, target_force: float) -> None:
+        """New normal-force target while loading or loaded."""
+        if self.phase in (DELOADING, RELEASED):
+            raise ValueError(f"{self.hand} hand is {self.phase}; it cannot be retargeted")
+        self.target_force = float(target_force)
+        self._set_force_goal(self.target_force)
+        if self.phase == LOADED and self.force != self.target_force:
+            self.phase = LOADING
+
+    def release(self) -> None:
+        """Start deloading: F_N -> 0 at the ramp rate, w follows F_N down to 0."""
+        if self.phase in (DELOADING, RELEASED):
+            return
+        self.phase = DELOADING
+        self._deload_from = (self.force, self.weight)
+        self._set_force_goal(0.0)
+
+    @property
+    def in_contact(self) -> bool:
+        return self.phase != RELEASED
+
+    def advance(self, dt: float) -> None:
+        """Move the ramps forward by dt >= 0 s."""
+        if not self._started:
+            self._started = True
+            return
+        if dt <= 0.0 or self.phase == RELEASED:
+            return
+        if self.phase == DELOADING:
+            self.force = max(0.0, self.force - self._force_rate * dt)
+            f0, w0 = self._deload_from
+            if f0 > 0.0:
+                self.weight = w0 * self.force / f0       # w reaches 0 together with F_N
+            else:
+                self.weight = max(0.0, self.weight - dt / self.ramp_time)
+            if self.force <= 0.0 and self.weight <= 1e-12:
+                self.force, self.weight, self.phase = 0.0, 0.0, RELEASED
+            return
+        step = self._force_rate * dt
+        gap = self.target_force - self.force
+        self.force = self.target_force if abs(gap) <= step else self.force + step * (1 if gap > 0 else -1)
+        self.weight = min(1.0, self.weight + dt / self.ramp_time)
+        if self.force == self.target_force and self.weight >= 1.0:
+            self.phase = LOADED

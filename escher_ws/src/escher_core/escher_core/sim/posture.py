@@ -1,0 +1,73 @@
+"""Named joint postures of the ESCHER model (radians, keyed by the URDF joint names).
+
+NOMINAL_STANCE: the stand-prep posture of the joint hold and the posture-task reference of the
+controller. Knees bent 0.6 rad, hip pitch -0.3, ankle pitch -0.3 (so the feet stay flat and the
+pelvis upright), feet under the hips, arms hanging slightly away from the body, elbows bent.
+Standing in it on flat ground the pelvis origin is 0.984 m up and the CoM about 1.0 m up, over the
+centre of the support polygon in y and 2 cm behind the sole centres in x.
+
+HAND_ON_BOX: NOMINAL_STANCE with the right arm reaching forward-down so that the right palm pad
+lies flat on the top of the box of config/scenario_box.yaml: the r_palm frame is then parallel to
+the world (z up = the box's normal force direction, x forward) with its origin at
+(0.42, -0.30, 1.20) m when the robot stands at the scenario's base pose (0, 0), yaw 0 (pelvis
+origin 0.984 m up). Upper arm forward-down, forearm about horizontal, hand horizontal with the pad
+(on the hand's palm face) down: shoulder_pitch + elbow_pitch + wrist_pitch = -pi/2, solved
+numerically with Pinocchio (shoulder_roll 0 puts the palm at the shoulder's y). The sim test
+tests/test_sim_world.py checks the palm lands on the box top.
+
+Every posture holds all 38 joints; `posture_vector(name_or_dict, joint_names)` turns one into an
+array in a given joint order.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+_LEGS = {
+    f"{s}_{j}": v
+    for s in ("l", "r")
+    for j, v in (("hip_yaw", 0.0), ("hip_roll", 0.0), ("hip_pitch", -0.3), ("knee", 0.6),
+                 ("ankle_pitch", -0.3), ("ankle_roll", 0.0))
+}
+_TORSO_HEAD = {"torso_yaw": 0.0, "torso_pitch": 0.0, "torso_roll": 0.0,
+               "neck_yaw": 0.0, "neck_pitch": 0.0, "lidar_roll": 0.0}
+
+
+def _arm(s: str, shoulder_pitch: float, shoulder_roll: float, elbow_pitch: float,
+         wrist_pitch: float) -> dict[str, float]:
+    return {f"{s}_shoulder_pitch": shoulder_pitch, f"{s}_shoulder_roll": shoulder_roll,
+            f"{s}_shoulder_yaw": 0.0, f"{s}_elbow_pitch": elbow_pitch, f"{s}_elbow_roll": 0.0,
+            f"{s}_wrist_pitch": wrist_pitch, f"{s}_wrist_yaw": 0.0,
+            f"{s}_finger_1": 0.2, f"{s}_finger_2": 0.2, f"{s}_thumb": 0.0}
+
+
+NOMINAL_STANCE: dict[str, float] = {
+    **_LEGS, **_TORSO_HEAD,
+    **_arm("l", 0.1, 0.15, -0.4, 0.0),
+    **_arm("r", 0.1, -0.15, -0.4, 0.0),
+}
+
+# Right arm on the box top (planar IK in the sagittal plane, see module docstring).
+HAND_ON_BOX: dict[str, float] = {
+    **NOMINAL_STANCE,
+    **_arm("r", -0.3320, 0.0, -1.4794, 0.2406),
+}
+
+POSTURES: dict[str, dict[str, float]] = {"nominal_stance": NOMINAL_STANCE,
+                                         "hand_on_box": HAND_ON_BOX}
+
+
+def posture_vector(posture: str | Mapping[str, float], joint_names: Sequence[str]) -> np.ndarray:
+    """Joint angles (rad) of `posture` (a name in POSTURES or a name->angle dict) in `joint_names` order.
+
+    Raises ValueError for an unknown posture name or a joint the posture does not define.
+    """
+    if isinstance(posture, str):
+        if posture not in POSTURES:
+            raise ValueError(f"unknown posture {posture!r}; known: {sorted(POSTURES)}")
+        posture = POSTURES[posture]
+    missing = [n for n in joint_names if n not in posture]
+    if missing:
+        raise ValueError(f"posture does not define joints {missing}")
+    return np.array([float(posture[n]) for n in joint_names])

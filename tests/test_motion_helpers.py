@@ -1,0 +1,85 @@
+"""Shared helpers of the motion manager tests (no tests here)."""
+from __future__ import annotations
+
+import numpy as np
+
+from escher_core.motion import MotionConfig, MotionInputs, MotionManager
+
+# feet side by side: a 0.22 m x 0.32 m support rectangle, x in [-0.08, 0.14], y in [-0.16, 0.16]
+FEET = np.array([[0.14, 0.16], [-0.08, 0.16], [-0.08, 0.04], [0.14, 0.04],
+                 [0.14, -0.04], [-0.08, -0.04], [-0.08, -0.16], [0.14, -0.16]])
+RIGHT_PALM = (0.45, -0.25)
+DT = 0.001
+
+
+def inputs(dcm=(0.03, 0.0), speeds=(0.0, 0.0), quat=(0.0, 0.0, 0.0, 1.0), right_palm=RIGHT_PALM):
+    return MotionInputs(dcm=dcm, support_points=FEET,
+                        hand_points={"left": (0.0, 0.3), "right": right_palm},
+                        hand_speeds={"left": speeds[0], "right": speeds[1]}, base_orientation=quat)
+
+
+class Clock:
+    """Ticks a MotionManager at 1 kHz of sim time."""
+
+    def __init__(self, mm: MotionManager, t0: float = 0.0):
+        self.mm, self.t = mm, t0
+        self.last = mm.tick(self.t, inputs())
+
+    def run(self, duration: float, inp=None, until=None):
+        """Tick for `duration` s (or until until(out) holds); returns the outputs."""
+        outs = []
+        n = int(round(duration / DT))
+        for _ in range(n):
+            self.t = round(self.t + DT, 9)
+            self.last = self.mm.tick(self.t, inp if inp is not None else inputs())
+            outs.append(self.last)
+            if until is not None and until(self.last):
+                break
+        return outs
+
+
+def ok(result):
+    success, message = result
+    assert success, message
+    return message
+
+
+def new_manager(**overrides):
+    mm = MotionManager(MotionConfig(**overrides))
+    return mm, Clock(mm)
+
+
+def trigger_fall(clock: Clock):
+    clock.run(0.2, inputs(dcm=(0.40, 0.0)))
+    assert clock.mm.behavior == "fall"
+
+
+# how each reachable behavior is reached from stand_prep
+PATHS = {
+    "stand_prep": [],
+    "idle": ["idle"],
+    "stand": ["stand"],
+    "stand_manipulate": ["stand", "stand_manipulate"],
+    "stand_cartesian_teleop": ["stand", "stand_cartesian_teleop"],
+    "multi_contact": ["stand", "stand_manipulate", "<contact>"],
+    "freeze": ["stand", "freeze"],
+    "freeze_manipulate": ["stand", "stand_manipulate", "freeze_manipulate"],
+    "soft_stop": ["stand", "soft_stop"],
+    "fall": ["stand", "<fall>"],
+}
+
+
+def drive(target: str, **overrides):
+    """A manager (and its clock) in behavior `target`, with the robot standing still."""
+    mm, clock = new_manager(**overrides)
+    clock.run(0.05)
+    for step in PATHS[target]:
+        if step == "<contact>":
+            ok(mm.set_contact("right", True, 15.0))
+        elif step == "<fall>":
+            trigger_fall(clock)
+        else:
+            ok(mm.request_behavior(step))
+        clock.run(0.6)     # longer than min_stand_time, shorter than a hand loading
+    assert mm.behavior == target
+    return mm, clock
