@@ -33,7 +33,7 @@ def main() -> int:
     kp, kd, target = world.hold_kp, world.hold_kd, world.hold_target
     names = list(world.joint_names)
     world.close()
-    comms = subprocess.Popen([sys.executable, "-m", "escher_comms.comms_manager", "--ros-args", "-p",
+    comms = subprocess.Popen([sys.executable] + os.environ.get("BENCH_COMMS_PREFIX", "").split() + ["-m", "escher_comms.comms_manager", "--ros-args", "-p",
                               "scenario:=standing"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     os.environ.update(ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     rclpy.init()

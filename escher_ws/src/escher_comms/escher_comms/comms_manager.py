@@ -82,6 +82,9 @@ class CommsManager(Node):
         self.declare_parameter("lockstep", True)
         self.declare_parameter("command_timeout", 1.0)   # s of wall time before the controller is dropped
         self.declare_parameter("joint_hold", False)      # force stand-prep joint hold
+        # PyBullet solver iterations with the box (stick-slip): 100 holds the stick limit to 0.04%
+        # (tests/test_stick_slip.py measures 200: 0.02%) at about twice the speed of 200
+        self.declare_parameter("solver_iterations", 100)
         self.declare_parameter("box_mu_s", 0.0)           # > 0 overrides the scenario's box mu_s
         self.declare_parameter("box_mu_k", 0.0)           # > 0 overrides the scenario's box mu_k
         self.declare_parameter("duration", 0.0)          # s of sim time to run; 0 runs until shutdown
@@ -89,12 +92,13 @@ class CommsManager(Node):
         self.declare_parameter("service_rate", 50.0)     # Hz of sim time at which services are served
         p = {name: self.get_parameter(name).value for name in
              ("scenario", "gui", "physics_rate", "control_rate", "lockstep", "command_timeout",
-              "joint_hold", "duration", "ground_truth_rate", "service_rate", "box_mu_s", "box_mu_k")}
+              "joint_hold", "duration", "ground_truth_rate", "service_rate", "box_mu_s", "box_mu_k", "solver_iterations")}
         if p["physics_rate"] <= 0 or p["control_rate"] <= 0 or p["control_rate"] > p["physics_rate"]:
             raise ValueError(f"need 0 < control_rate <= physics_rate, got control_rate={p['control_rate']} "
                              f"physics_rate={p['physics_rate']}")
         self.params = p
-        self.world = EscherWorld(scenario_with_overrides(p), gui=p["gui"], physics_rate=p["physics_rate"])
+        self.world = EscherWorld(scenario_with_overrides(p), gui=p["gui"], physics_rate=p["physics_rate"],
+                                 solver_iterations=int(p["solver_iterations"]) or None)
         self.joint_names = list(self.world.joint_names)
         self.joint_index = {n: i for i, n in enumerate(self.joint_names)}
         self.substeps = max(1, int(round(p["physics_rate"] / p["control_rate"])))
