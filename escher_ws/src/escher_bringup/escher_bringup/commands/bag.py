@@ -1,0 +1,183 @@
+"""`escher bag info|plot|estimate PATH`: offline bag tools, no ROS process needed.
+
+Every bag problem is reported as one line `escher bag <cmd>: error: bag <file>: <problem>` on
+stderr with exit status 1, never a traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import os
+import sys
+
+PROGRESS_TOPIC = "/friction_estimator/progress"
+RESULT_TOPIC = "/friction_estimator/result"
+ANKLE_TOPICS = {"left": "/left_ankle_ft/wrench", "right": "/right_ankle_ft/wrench"}
+EXIT_BAG_ERROR = 1
+EXIT_NO_ESTIMATOR = 3
+
+
+def register(subparsers) -> None:
+    bag = subparsers.add_parser("bag", help="inspect, plot and re-estimate recorded MCAP bags")
+    sub = bag.add_subparsers(dest="bag_command", metavar="BAG_COMMAND", required=True)
+
+    info = sub.add_parser("info", help="topics, types, message counts and duration of a bag")
+    info.add_argument("path", help="rosbag2 directory or .mcap file")
+    info.add_argument("--json", action="store_true", help="print the summary as JSON")
+    info.add_argument("--no-verify", action="store_true",
+                      help="read only the summary (default: read every message, check CRCs)")
+    info.set_defaults(func=_guarded(run_info))
+
+    plot = sub.add_parser("plot", help="plot F_T, F_N, mu and the ankle vertical forces")
+    plot.add_argument("path", help="rosbag2 directory or .mcap file")
+    plot.add_argument("-o", "--output", required=True, help="image file to write, e.g. out.png")
+    plot.set_defaults(func=_guarded(run_plot))
+
+    est = sub.add_parser("estimate",
+                         help="re-run the friction estimator core on the recorded sensor topics")
+    est.add_argument("path", help="rosbag2 directory or .mcap file")
+    est.add_argument("--json", action="store_true", help="print the result as JSON")
+    est.set_defaults(func=_guarded(run_estimate))
+
+
+def _guarded(func):
+    """Turn BagError (and bad arguments found late) into one stderr line and exit status 1."""
+    def run(args: argparse.Namespace) -> int:
+        from escher_core.bag import BagError
+        try:
+            return func(args)
+        except BagError as err:
+            print(f"escher bag {args.bag_command}: error: {err}", file=sys.stderr)
+            return EXIT_BAG_ERROR
+        except BrokenPipeError:  # e.g. `escher bag info X | head`: the reader went away
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return 0
+    return run
+
+
+def run_info(args: argparse.Namespace) -> int:
+    from escher_core.bag import bag_info
+    info = bag_info(args.path, verify=not args.no_verify)
+    if args.json:
+        print(json.dumps(info.as_dict(), indent=2))
+        return 0
+    print(f"bag:       {info.path}")
+    print(f"duration:  {info.duration:.3f} s")
+    print(f"start:     {_seconds(info.start_ns)} s")
+    print(f"end:       {_seconds(info.end_ns)} s")
+    print(f"messages:  {info.message_count}")
+    print("topics:")
+    width = max((len(t) for t in info.topics), default=0)
+    for name, topic in info.topics.items():
+        print(f"  {name:<{width}}  {topic.count:>8}  {topic.msgtype}")
+    return 0
+
+
+def _seconds(ns: int) -> str:
+    """ns as exact decimal seconds (a float loses the ns of an epoch time)."""
+    return f"{ns // 1_000_000_000}.{ns % 1_000_000_000:09d}"
+
+
+def run_plot(args: argparse.Namespace) -> int:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from escher_core.bag import BagError, BagReader
+
+    with BagReader(args.path) as reader:
+        present = reader.info().topics
+        wanted = [t for t in (PROGRESS_TOPIC, *ANKLE_TOPICS.values()) if t in present]
+        if not wanted:
+            raise BagError(f"bag {reader.path}: nothing to plot: it has none of "
+                           f"{PROGRESS_TOPIC}, {', '.join(ANKLE_TOPICS.values())}")
+        t0 = reader.info().start_ns
+        series: dict[str, list] = {t: [] for t in wanted}
+        for topic, stamp, msg in reader.messages(wanted):
+            series[topic].append(((stamp - t0) * 1e-9, msg))
+
+    progress = series.get(PROGRESS_TOPIC, [])
+    rows = 3 if progress else 1
+    fig, axes = plt.subplots(rows, 1, sharex=True, figsize=(9, 2.8 * rows), squeeze=False)
+    axes = axes[:, 0]
+    if progress:
+        t = [s for s, _ in progress]
+        ax = axes[0]
+        ax.plot(t, [m.f_t for _, m in progress], label="F_T measured (eq. 5.3)")
+        ax.plot(t, [m.f_n for _, m in progress], label="F_N measured (eq. 5.3)")
+        ax.plot(t, [m.f_t_desired for _, m in progress], "--", label="F_T,d")
+        ax.plot(t, [m.f_n_desired for _, m in progress], "--", label="F_N,d")
+        ax.set_ylabel("hand force [N]")
+        ax.legend(loc="best", fontsize="small")
+        ax = axes[1]
+        ax.plot(t, [m.mu for _, m in progress], label="mu = F_T / F_N")
+        ax.plot(t, [m.mu_s for _, m in progress], label="mu_s estimate (eq. 5.4)")
+        ax.set_ylabel("friction coefficient [-]")
+        ax.legend(loc="best", fontsize="small")
+    ax = axes[-1]
+    for side, topic in ANKLE_TOPICS.items():
+        if series.get(topic):
+            ax.plot([s for s, _ in series[topic]], [m.wrench.force.z for _, m in series[topic]],
+                    label=f"{side} ankle F_z")
+    ax.set_ylabel("ankle force z [N]")
+    if any(series.get(t) for t in ANKLE_TOPICS.values()):
+        ax.legend(loc="best", fontsize="small")
+    axes[-1].set_xlabel("time since bag start [s]")
+    fig.suptitle(str(args.path), fontsize="small")
+    fig.tight_layout()
+    try:
+        fig.savefig(args.output, dpi=110)
+    except (OSError, ValueError) as err:
+        raise BagError(f"bag {args.path}: cannot write plot {args.output}: {err}") from None
+    finally:
+        plt.close(fig)
+    print(f"wrote {args.output} ({', '.join(wanted)})")
+    return 0
+
+
+def _load_offline_estimator():
+    """escher_core.friction.offline.estimate_from_bag, or None while it does not exist."""
+    try:
+        from escher_core.friction.offline import estimate_from_bag
+    except ModuleNotFoundError as err:
+        if err.name and (err.name == "escher_core.friction" or err.name.startswith("escher_core.friction.")):
+            return None
+        raise
+    return estimate_from_bag
+
+
+def _as_dict(result) -> dict:
+    if dataclasses.is_dataclass(result):
+        return dataclasses.asdict(result)
+    if isinstance(result, dict):
+        return result
+    raise TypeError(f"estimate_from_bag returned {type(result).__name__}; expected dict or dataclass")
+
+
+def run_estimate(args: argparse.Namespace) -> int:
+    estimate_from_bag = _load_offline_estimator()
+    if estimate_from_bag is None:
+        print("escher bag estimate: error: the offline estimator is not available yet "
+              "(escher_core.friction.offline.estimate_from_bag does not exist)", file=sys.stderr)
+        return EXIT_NO_ESTIMATOR
+    from escher_core.bag import BagReader
+    with BagReader(args.path) as reader:
+        recorded = set(reader.info().topics)
+
+        def open_messages(topics):
+            """(topic, log time ns, message) of those topics the bag has, in log-time order."""
+            present = [t for t in topics if t in recorded]
+            return reader.messages(present) if present else iter(())
+
+        try:
+            result = _as_dict(estimate_from_bag(open_messages))
+        except ValueError as err:  # OfflineError: the bag lacks what the estimate needs
+            print(f"escher bag estimate: error: bag {reader.path}: {err}", file=sys.stderr)
+            return EXIT_BAG_ERROR
+    if args.json:
+        print(json.dumps(result, indent=2, default=float))
+    else:
+        for key, value in result.items():
+            print(f"{key}: {value}")
+    return 0
