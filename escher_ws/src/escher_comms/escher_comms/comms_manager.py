@@ -37,8 +37,10 @@ from std_srvs.srv import SetBool
 from escher_core.sim.scenario import Scenario, load_scenario
 from escher_core.sim.world import EscherWorld
 
+# reliable with 1 s of history at 1 kHz: a subscriber held up by machine load (the bag recorder)
+# gets the messages resent instead of losing them
 SENSOR_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
-                        depth=10, durability=DurabilityPolicy.VOLATILE)
+                        depth=1000, durability=DurabilityPolicy.VOLATILE)
 COMMAND_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
 HANDS = ("left", "right")
 

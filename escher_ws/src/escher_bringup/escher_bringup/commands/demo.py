@@ -48,6 +48,19 @@ def move_arm(client, start: dict, goal: dict, duration: float) -> None:
         client.spin_until(lambda: False, 0.05)
 
 
+def request_behavior(client, behavior: str, attempts: int = 20) -> None:
+    """set_behavior, retried while the motion manager waits for a stable stance (sim time passes)."""
+    from escher_bringup.client import GraphError
+    for _ in range(attempts):
+        res = client.set_behavior(behavior)
+        if res.success:
+            return
+        if "stable" not in res.message and "state estimate" not in res.message and "stood" not in res.message:
+            break
+        client.wait_sim(0.5)
+    raise GraphError(f"set_behavior {behavior}: {res.message}")
+
+
 def run(args: argparse.Namespace) -> int:
     if args.mu_k > args.mu_s:
         print("escher demo: --mu-k must not exceed --mu-s", file=sys.stderr)
@@ -64,13 +77,9 @@ def run(args: argparse.Namespace) -> int:
                 raise GraphError("no /motion_manager/state within 120 s")
             if graph.dead():
                 raise GraphError(f"{graph.dead()} exited: see build/logs/")
-            steps = [("stand", None), ("stand_manipulate", None)]
-            for behavior, _ in steps:
-                if client.motion_state.behavior != behavior:
-                    res = client.set_behavior(behavior)
-                    if not res.success:
-                        raise GraphError(f"set_behavior {behavior}: {res.message}")
-                    say(f"behavior -> {behavior}")
+            for behavior in ("stand", "stand_manipulate"):
+                request_behavior(client, behavior)
+                say(f"behavior -> {behavior}")
                 client.wait_sim(1.5)
             say("right palm to the box top (joint teleop)")
             move_arm(client, NOMINAL_STANCE, HAND_ON_BOX, 3.0)

@@ -17,7 +17,8 @@ def graph_nodes(scenario: str, record: str | None = None, mu_s: float | None = N
     nodes = [NodeSpec("comms_manager", comms), NodeSpec("momentum_controller"),
              NodeSpec("motion_manager"), NodeSpec("friction_estimator")]
     if record:
-        nodes.insert(0, NodeSpec("bag_recorder", {"output": record}))
+        # log time = header stamp: deterministic in lockstep, so a replay reproduces the run
+        nodes.insert(0, NodeSpec("bag_recorder", {"output": record, "use_sim_time": True, "log_time": "header"}))
     return nodes
 
 
