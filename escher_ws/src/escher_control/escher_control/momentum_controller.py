@@ -1,0 +1,242 @@
+"""momentum_controller: ESCHER's whole-body QP (thesis 3.2.3, 3.3, 4.2-4.3) as a ROS 2 node.
+
+A thin adapter around escher_core.control.MomentumController.  One QP per /joint_states message;
+the answer is published with the joint state's stamp (the comms manager's lockstep waits for it).
+
+Subscribed:
+  /joint_states                    sensor_msgs/JointState (joint angles, rates; by name)
+  /pelvis/odom                     nav_msgs/Odometry, REP 105: pose of `pelvis` in `world`, twist in
+                                   the child frame `pelvis` (= Pinocchio's free-flyer velocity)
+  /motion_manager/contact_set      escher_interfaces/ContactSet (transient local): contacts + weights
+  /motion_manager/controller_active std_msgs/Bool (transient local): false = joint hold
+  /motion_manager/hand_task_weights ContactSet (transient local): hand contact task weight scales
+  /motion_manager/hand_wrench      escher_interfaces/HandWrenchSetpoint (transient local)
+  /friction_estimator/hand_wrench  escher_interfaces/HandWrenchSetpoint (volatile)
+Published:
+  /comms_manager/effort_commands   sensor_msgs/JointState (name + effort), stamp = the joint state's
+  /momentum_controller/status      escher_interfaces/ControllerStatus
+Parameters: config/momentum_controller.yaml (all dotted names, e.g. friction.right_hand); every one
+can be changed at run time through the standard parameter services and is used from the next tick.
+
+Handover: with no motion manager, the node stays silent (the comms manager holds the joints) for
+`settle_time` s of sim time after the first joint state (and at least `settle_wall_time` s of wall
+time after start, so that a motion manager's latched contact set is discovered first), then takes
+over holding the current CoM.
+Once a ContactSet has arrived, the motion manager decides: an empty set or controller_active=false
+means joint hold (before the first takeover the node stays silent; after it, it sends a joint PD).
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+import rclpy
+from escher_interfaces.msg import ContactSet, ControllerStatus, HandWrenchSetpoint
+from geometry_msgs.msg import Wrench
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Bool
+
+from escher_core.control import ControllerConfig, MomentumController
+
+RELIABLE = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
+LATCHED = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=2,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def _stamp_s(stamp) -> float:
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+class MomentumControllerNode(Node):
+    def __init__(self) -> None:
+        super().__init__("momentum_controller")
+        defaults = ControllerConfig.from_yaml()
+        for name, value in defaults.flat().items():
+            self.declare_parameter(name, value)
+        flat = {name: self.get_parameter(name).value for name in defaults.flat()}
+        self.ctrl = MomentumController(config=ControllerConfig.from_flat(flat))
+        self.add_on_set_parameters_callback(self.on_set_parameters)
+        self.names = list(self.ctrl.model.joint_names)
+        self._js_index: tuple[tuple[str, ...], np.ndarray] | None = None
+        self.odom: Odometry | None = None
+        self.first_stamp: float | None = None
+        self.motion_manager_seen = False
+        self.mm_active = True
+        self.took_over = False
+        self.start_wall = time.monotonic()
+
+        self.pub_effort = self.create_publisher(JointState, "/comms_manager/effort_commands", RELIABLE)
+        self.pub_status = self.create_publisher(ControllerStatus, "~/status", RELIABLE)
+        self.create_subscription(Odometry, "/pelvis/odom", self.on_odom, RELIABLE)
+        self.create_subscription(JointState, "/joint_states", self.on_joint_states, RELIABLE)
+        self.create_subscription(ContactSet, "/motion_manager/contact_set", self.on_contact_set, LATCHED)
+        self.create_subscription(Bool, "/motion_manager/controller_active", self.on_mm_active, LATCHED)
+        self.create_subscription(ContactSet, "/motion_manager/hand_task_weights", self.on_task_weights, LATCHED)
+        self.create_subscription(HandWrenchSetpoint, "/motion_manager/hand_wrench", self.on_hand_wrench, LATCHED)
+        self.create_subscription(HandWrenchSetpoint, "/friction_estimator/hand_wrench", self.on_hand_wrench,
+                                 RELIABLE)
+        self.get_logger().info(f"momentum controller ready ({len(self.names)} joints); taking over from joint "
+                               f"hold {self.ctrl.config.settle_time:.2f} s after the first joint state "
+                               "unless a motion manager sequences it")
+
+    # ------------------------------------------------------------------ parameters
+    def on_set_parameters(self, params) -> SetParametersResult:
+        """Validate every controller parameter first (all or nothing), then apply (next tick)."""
+        known = self.ctrl.config.flat()
+        mine = [p for p in params if p.name in known]      # e.g. use_sim_time is rclpy's own
+        trial = self.ctrl.config.copy()
+        try:
+            for p in mine:
+                trial.set(p.name, p.value)
+        except ValueError as err:
+            return SetParametersResult(successful=False, reason=str(err))
+        for p in mine:
+            self.ctrl.set_parameter(p.name, p.value)
+        return SetParametersResult(successful=True)
+
+    # ------------------------------------------------------------------ inputs
+    def on_odom(self, msg: Odometry) -> None:
+        self.odom = msg
+
+    def on_contact_set(self, msg: ContactSet) -> None:
+        try:
+            self.ctrl.set_contact_set(list(msg.names), list(msg.weights))
+        except ValueError as err:
+            self.get_logger().warn(f"contact set dropped: {err}")
+            return
+        self.motion_manager_seen = True
+
+    def on_mm_active(self, msg: Bool) -> None:
+        self.motion_manager_seen = True
+        self.mm_active = bool(msg.data)
+
+    def on_task_weights(self, msg: ContactSet) -> None:
+        try:
+            for n, w in zip(msg.names, msg.weights, strict=True):
+                self.ctrl.set_hand_task_weight(n, w)
+        except ValueError as err:
+            self.get_logger().warn(f"hand task weights dropped: {err}")
+
+    def on_hand_wrench(self, msg: HandWrenchSetpoint) -> None:
+        f, t = msg.wrench.force, msg.wrench.torque
+        try:
+            self.ctrl.set_hand_wrench(msg.hand, [f.x, f.y, f.z], [t.x, t.y, t.z], msg.weight)
+        except ValueError as err:
+            self.get_logger().warn(f"hand wrench setpoint dropped: {err}")
+
+    # ------------------------------------------------------------------ one tick
+    def _state(self, js: JointState) -> tuple[np.ndarray, np.ndarray] | None:
+        key = tuple(js.name)
+        if self._js_index is None or self._js_index[0] != key:
+            try:
+                idx = np.array([key.index(n) for n in self.names])
+            except ValueError:
+                missing = sorted(set(self.names) - set(key))
+                self.get_logger().warn(f"joint state lacks joints {missing}", throttle_duration_sec=2.0)
+                return None
+            self._js_index = (key, idx)
+        idx = self._js_index[1]
+        if len(js.position) != len(key) or len(js.velocity) != len(key):
+            self.get_logger().warn("joint state needs position and velocity for every name",
+                                   throttle_duration_sec=2.0)
+            return None
+        o = self.odom
+        pp, po = o.pose.pose.position, o.pose.pose.orientation
+        tl, ta = o.twist.twist.linear, o.twist.twist.angular
+        q = np.concatenate([[pp.x, pp.y, pp.z, po.x, po.y, po.z, po.w], np.asarray(js.position)[idx]])
+        v = np.concatenate([[tl.x, tl.y, tl.z, ta.x, ta.y, ta.z], np.asarray(js.velocity)[idx]])
+        return q, v
+
+    def _wanted_active(self, t: float) -> bool:
+        if self.motion_manager_seen:
+            return self.mm_active and any(w > 0 for w in self.ctrl.contact_weights.values())
+        # settle time in sim time, and enough wall time for a motion manager's latched contact set
+        # to be discovered (joint hold runs faster than real time)
+        waited = (time.monotonic() - self.start_wall) >= self.ctrl.config.settle_wall_time
+        return waited and t - self.first_stamp >= self.ctrl.config.settle_time
+
+    def on_joint_states(self, js: JointState) -> None:
+        t = _stamp_s(js.header.stamp)
+        if self.first_stamp is None:
+            self.first_stamp = t
+        if self.odom is None:
+            self.get_logger().info("waiting for /pelvis/odom", throttle_duration_sec=2.0)
+            return
+        state = self._state(js)
+        if state is None:
+            return
+        q, v = state
+        active = self._wanted_active(t)
+        if active:
+            try:
+                if not self.ctrl.active:
+                    self.ctrl.activate(q, v, t)
+                    self.get_logger().info("taking over from joint hold")
+                self.took_over = True
+                res = self.ctrl.step(q, v, t)
+            except ValueError as err:     # malformed state: say so, send nothing for it
+                self.get_logger().warn(f"bad state: {err}", throttle_duration_sec=1.0)
+                return
+            except Exception as err:  # noqa: BLE001 -- never die in the loop: safe joint PD instead
+                self.get_logger().error(f"controller tick failed: {err!r}", throttle_duration_sec=1.0)
+                res = self.ctrl.hold_command(q, v)
+                res.fallback, res.message = True, f"controller tick failed ({err!r}): joint PD"
+        else:
+            if self.ctrl.active:
+                self.ctrl.active = False
+                self.get_logger().info("joint hold requested: controller inactive")
+            if not self.took_over:
+                return      # the comms manager holds the joints until we first take over
+            res = self.ctrl.hold_command(q, v)
+        cmd = JointState()
+        cmd.header.stamp = js.header.stamp
+        cmd.name = self.names
+        cmd.effort = res.tau.tolist()
+        self.pub_effort.publish(cmd)
+        self.publish_status(js.header.stamp, res)
+
+    def publish_status(self, stamp, res) -> None:
+        s = ControllerStatus()
+        s.header.stamp = stamp
+        s.header.frame_id = "world"
+        s.active, s.fallback = bool(res.active), bool(res.fallback)
+        s.qp_status, s.message = res.qp_status, res.message
+        s.solve_time = float(res.solve_time)
+        s.max_constraint_violation = float(res.max_violation) if np.isfinite(res.max_violation) else 1e30
+        s.contacts = list(res.wrenches)
+        for c in s.contacts:
+            w = Wrench()
+            w.force.x, w.force.y, w.force.z = (float(x) for x in res.wrenches[c][:3])
+            w.torque.x, w.torque.y, w.torque.z = (float(x) for x in res.wrenches[c][3:])
+            s.desired_wrenches.append(w)
+            s.friction.append(float(res.friction[c]))
+        s.com.x, s.com.y, s.com.z = (float(x) for x in res.com)
+        s.dcm.x, s.dcm.y, s.dcm.z = (float(x) for x in res.dcm)
+        self.pub_status.publish(s)
+
+
+def main(argv: list[str] | None = None) -> int:
+    rclpy.init(args=argv if argv is not None else sys.argv)
+    try:
+        node = MomentumControllerNode()
+    except (ValueError, FileNotFoundError) as err:
+        print(f"momentum_controller: {err}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    try:
+        rclpy.spin(node)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

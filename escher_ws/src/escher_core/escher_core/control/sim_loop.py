@@ -1,0 +1,58 @@
+"""Pure-Python closed loop: EscherWorld physics + MomentumController, no ROS (tests, benches).
+
+    loop = ClosedLoop(EscherWorld("standing"), MomentumController())
+    loop.hold(0.3)                 # joint hold (stand-prep), then
+    loop.handover()                # the controller takes over, holding the current CoM
+    loop.run(2.0, on_tick=...)     # control at the physics rate (one QP per physics step)
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from escher_core.control.controller import ControllerResult, MomentumController
+
+
+class ClosedLoop:
+    def __init__(self, world, controller: MomentumController, hold_target=None):
+        if tuple(world.joint_names) != tuple(controller.model.joint_names):
+            raise ValueError("world and controller model disagree on the joint order")
+        self.world, self.ctrl = world, controller
+        self.hold_target = hold_target
+        self.results: list[ControllerResult] = []
+        self.fallbacks = 0
+        self.max_violation = 0.0
+
+    def hold(self, duration: float) -> None:
+        """Joint hold (the world's stand-prep PD) for `duration` s."""
+        for _ in range(int(round(duration / self.world.dt))):
+            self.world.step(self.world.joint_hold_efforts(self.hold_target))
+
+    def handover(self) -> None:
+        st = self.world.state()
+        self.ctrl.activate(st.q, st.v, st.time)
+
+    def tick(self) -> ControllerResult:
+        st = self.world.state()
+        res = self.ctrl.step(st.q, st.v, st.time)
+        self.world.step(res.tau)
+        self.fallbacks += int(res.fallback)
+        if not res.fallback:
+            self.max_violation = max(self.max_violation, res.max_violation)
+        return res
+
+    def run(self, duration: float, on_tick: Callable[[int, ControllerResult], None] | None = None,
+            before_tick: Callable[[int], None] | None = None) -> ControllerResult:
+        """Run `duration` s of control; callbacks get the tick index (and the result)."""
+        res = None
+        for k in range(int(round(duration / self.world.dt))):
+            if before_tick is not None:
+                before_tick(k)
+            res = self.tick()
+            if on_tick is not None:
+                on_tick(k, res)
+        return res
+
+    def com(self) -> np.ndarray:
+        return self.world.ground_truth().com
