@@ -213,3 +213,20 @@ def test_stop_ends_the_run_with_the_callers_reason():
     assert est.update(2.6, 0.0, 5.0) is True and est.result is res      # finished: no change
     with pytest.raises(ValueError, match="reason"):
         FrictionApproximation(5.0, 0.1).stop(1.0, "")
+
+
+def test_back_off_holds_the_force_measured_at_the_drop():
+    """back_off=True (the ESCHER run): after the drop F_T,d goes down to the measured (kinetic)
+    force instead of rising on; the estimate is the same maximum."""
+    from escher_core.estimation.algorithm1 import FrictionApproximation
+    est = FrictionApproximation(10.0, 1.0, period=1.0, hold_time=2.0, back_off=True)
+    # sticks up to 4 N (mu_s 0.45), then slides at 3.2 N (mu_k 0.32)
+    seen = []
+    for i in range(1, 12):
+        seen.append(est.setpoint)
+        f_t = est.setpoint if est.setpoint <= 4.5 else 3.2
+        if est.update(float(i), f_t, 10.0):
+            break
+    assert seen[:5] == [1.0, 2.0, 3.0, 4.0, 5.0]
+    assert seen[5:] == [3.2]               # held at the drop's measured force until the hold ends
+    assert est.result.mu_s == pytest.approx(0.4) and est.result.slip_detected

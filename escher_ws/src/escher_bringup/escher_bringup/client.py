@@ -6,6 +6,7 @@ import time
 import rclpy
 from escher_interfaces.msg import FrictionEstimate, MotionState
 from escher_interfaces.srv import EstimateFriction, SetBehavior, SetContact
+from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.srv import GetParameters
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
@@ -33,10 +34,16 @@ class GraphClient:
         self.node.create_subscription(MotionState, "/motion_manager/state", self._on_state, LATCHED)
         self.node.create_subscription(FrictionEstimate, "/friction_estimator/progress", self.progress.append, 100)
         self.node.create_subscription(Clock, "/clock", self._on_clock, 1)
+        self.true_hand: list[tuple[float, float, float, float]] = []   # plots only: (t, fx, fy, fz)
+        self.node.create_subscription(WrenchStamped, "/ground_truth/right_hand/wrench", self._on_truth, 100)
         self.posture_pub = self.node.create_publisher(JointState, "/momentum_controller/posture_target", 10)
 
     def _on_state(self, msg: MotionState) -> None:
         self.motion_state = msg
+
+    def _on_truth(self, msg: WrenchStamped) -> None:
+        f = msg.wrench.force
+        self.true_hand.append((msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, f.x, f.y, f.z))
 
     def _on_clock(self, msg: Clock) -> None:
         self.sim_time = msg.clock.sec + msg.clock.nanosec * 1e-9

@@ -33,7 +33,7 @@ import time
 import numpy as np
 import rclpy
 from escher_interfaces.msg import ContactSet, ControllerStatus, HandWrenchSetpoint
-from geometry_msgs.msg import Wrench
+from geometry_msgs.msg import PointStamped, Wrench
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
@@ -65,6 +65,7 @@ class MomentumControllerNode(Node):
         self._js_index: tuple[tuple[str, ...], np.ndarray] | None = None
         self.odom: Odometry | None = None
         self.first_stamp: float | None = None
+        self.last_t = 0.0
         self.motion_manager_seen = False
         self.mm_active = True
         self.took_over = False
@@ -80,6 +81,9 @@ class MomentumControllerNode(Node):
         self.create_subscription(HandWrenchSetpoint, "/motion_manager/hand_wrench", self.on_hand_wrench, LATCHED)
         self.create_subscription(HandWrenchSetpoint, "/friction_estimator/hand_wrench", self.on_hand_wrench,
                                  RELIABLE)
+        # joint teleop (the manipulation state's posture input) and CoM shifts (thesis 4.4)
+        self.create_subscription(JointState, "~/posture_target", self.on_posture_target, RELIABLE)
+        self.create_subscription(PointStamped, "~/com_target", self.on_com_target, RELIABLE)
         self.get_logger().info(f"momentum controller ready ({len(self.names)} joints); taking over from joint "
                                f"hold {self.ctrl.config.settle_time:.2f} s after the first joint state "
                                "unless a motion manager sequences it")
@@ -129,6 +133,28 @@ class MomentumControllerNode(Node):
         except ValueError as err:
             self.get_logger().warn(f"hand wrench setpoint dropped: {err}")
 
+    def on_posture_target(self, msg: JointState) -> None:
+        """Partial posture-task reference: the named joints move to `position` (rad), others keep theirs."""
+        index = {n: i for i, n in enumerate(self.names)}
+        unknown = [n for n in msg.name if n not in index]
+        values = np.asarray(msg.position, dtype=float)
+        if unknown or len(msg.name) != len(values) or not np.all(np.isfinite(values)):
+            why = (f"unknown joints {unknown[:3]}" if unknown else
+                   "names and positions differ in length" if len(msg.name) != len(values) else "non-finite position")
+            self.get_logger().warn(f"posture target dropped: {why}", throttle_duration_sec=1.0)
+            return
+        q_ref = self.ctrl.q_posture.copy()
+        q_ref[[index[n] for n in msg.name]] = values
+        self.ctrl.set_posture_reference(q_ref)
+
+    def on_com_target(self, msg: PointStamped) -> None:
+        """Shift the CoM reference (m, world) by a minimum-jerk move over dcm.com_ramp_time."""
+        target = np.array([msg.point.x, msg.point.y, msg.point.z])
+        if not np.all(np.isfinite(target)) or not self.took_over:
+            self.get_logger().warn("com target dropped: non-finite, or the controller is not active yet")
+            return
+        self.ctrl.set_com_target(target, self.last_t)
+
     # ------------------------------------------------------------------ one tick
     def _state(self, js: JointState) -> tuple[np.ndarray, np.ndarray] | None:
         key = tuple(js.name)
@@ -162,6 +188,7 @@ class MomentumControllerNode(Node):
 
     def on_joint_states(self, js: JointState) -> None:
         t = _stamp_s(js.header.stamp)
+        self.last_t = t
         if self.first_stamp is None:
             self.first_stamp = t
         if self.odom is None:

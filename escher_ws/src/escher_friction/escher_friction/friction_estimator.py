@@ -24,7 +24,7 @@ from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.msg import ParameterType, ParameterValue
-from rcl_interfaces.srv import SetParameters
+from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
@@ -68,6 +68,9 @@ class FrictionEstimator(Node):
         self.declare_parameter("dt", 0.001)                       # s, the sensor tick
         self.declare_parameter("progress_rate", 50.0)             # Hz of sim time
         self.declare_parameter("controller_node", "momentum_controller")
+        # the hand's friction in the controller while probing: the controller must be allowed to
+        # push past the surface's cone to find it (thesis 5.4); the estimate replaces it afterwards
+        self.declare_parameter("probe_friction", 2.0)
         self.model = RobotModel()
         self.assembler = TickAssembler(self.model.joint_names)
         self.lock = threading.Lock()
@@ -92,6 +95,8 @@ class FrictionEstimator(Node):
         controller = self.get_parameter("controller_node").value
         self.controller_params = self.create_client(SetParameters, f"/{controller}/set_parameters",
                                                     callback_group=clients)
+        self.controller_get = self.create_client(GetParameters, f"/{controller}/get_parameters",
+                                                 callback_group=clients)
         self.create_service(EstimateFriction, "~/estimate", self.on_estimate, callback_group=ReentrantCallbackGroup())
 
     # --- inputs ----------------------------------------------------------------------------
@@ -177,6 +182,8 @@ class FrictionEstimator(Node):
         self.get_logger().info(f"estimating friction at the {req.hand} hand: F_N,d {req.normal_force} N, "
                                f"k {req.step} N per {req.step_period} s")
         self.call_quietly(self.safeguard, SetBool.Request(data=True))
+        previous_mu = self.get_controller_friction(req.hand)
+        self.set_controller_friction(req.hand, float(self.get_parameter("probe_friction").value))
         wall_limit = 20.0 * req.timeout + 60.0
         start = time.monotonic()
         while not self.finished.wait(0.1):
@@ -185,9 +192,9 @@ class FrictionEstimator(Node):
                     self.abort_reason = self.abort_reason or "no sensor data: the simulation stopped"
                     self.finished.set()
         self.call_quietly(self.safeguard, SetBool.Request(data=False))
-        return self.respond(response)
+        return self.respond(response, previous_mu)
 
-    def respond(self, response):
+    def respond(self, response, previous_mu: float | None):
         out, run = self.last_output, self.run
         result = out.result if out is not None else None
         ok = (not self.abort_reason and result is not None and result.slip_detected
@@ -205,7 +212,9 @@ class FrictionEstimator(Node):
                                 f"{result.f_n_at_max:.3f} N); {widened}")
         else:
             why = self.abort_reason or (f"Algorithm 1 ended without slip ({result.reason})" if result else "no result")
-            response.success, response.message = False, f"aborted: {why}; the controller's friction is unchanged"
+            restored = (self.set_controller_friction(run.request.hand, previous_mu) if previous_mu is not None
+                        else "the controller's previous friction is unknown")
+            response.success, response.message = False, f"aborted: {why}; {restored} (unchanged)"
             response.mu_s = float(result.mu_s) if result is not None else math.nan
             response.duration = float(result.duration) if result is not None else 0.0
         msg.message, msg.mu_s = response.message, response.mu_s
@@ -213,6 +222,14 @@ class FrictionEstimator(Node):
         self.pub_result.publish(msg)
         self.get_logger().info(f"estimate: {response.message}")
         return response
+
+    def get_controller_friction(self, hand: str) -> float | None:
+        """The controller's friction.<hand>_hand now, or None when it does not answer."""
+        name = f"friction.{hand}_hand"
+        result = self.call_quietly(self.controller_get, GetParameters.Request(names=[name]), wait=5.0)
+        if result is None or not result.values or result.values[0].type != ParameterType.PARAMETER_DOUBLE:
+            return None
+        return float(result.values[0].double_value)
 
     def set_controller_friction(self, hand: str, mu: float) -> str:
         name = f"friction.{hand}_hand"

@@ -18,7 +18,7 @@ from escher_bringup.commands.launch import graph_nodes
 from escher_bringup.commands.validate import finite_positive
 from escher_core import paths
 from escher_core.friction.plot import plot_run, record_of
-from escher_core.sim.posture import HAND_ON_BOX, NOMINAL_STANCE
+from escher_core.sim.posture import HAND_TO_BOX_PATH, POSTURES
 
 
 def say(text: str) -> None:
@@ -82,7 +82,8 @@ def run(args: argparse.Namespace) -> int:
                 say(f"behavior -> {behavior}")
                 client.wait_sim(1.5)
             say("right palm to the box top (joint teleop)")
-            move_arm(client, NOMINAL_STANCE, HAND_ON_BOX, 3.0)
+            for start, goal in zip(HAND_TO_BOX_PATH, HAND_TO_BOX_PATH[1:]):
+                move_arm(client, POSTURES[start], POSTURES[goal], 2.0)
             client.wait_sim(1.0)
             res = client.set_contact("right", True, args.normal_force)
             if not res.success:
@@ -99,7 +100,11 @@ def run(args: argparse.Namespace) -> int:
             mu_after = client.get_parameter("momentum_controller", "friction.right_hand")
             records = [record_of(m) for m in client.progress]
             if records and args.plot:
-                plot_run(records, args.plot, mu_s_true=args.mu_s,
+                t0 = client.progress[0].start_time
+                axis = {"x": (1, 0), "-x": (-1, 0), "y": (0, 1), "-y": (0, -1)}[args.direction]
+                truth = [(t - t0, axis[0] * fx + axis[1] * fy, fz) for t, fx, fy, fz in client.true_hand
+                         if t0 <= t <= t0 + records[-1]["elapsed"]]
+                plot_run(records, args.plot, mu_s_true=args.mu_s, truth=truth,
                          title=f"ESCHER friction estimate: F_N,d {args.normal_force} N, k {args.step} N")
                 say(f"plot: {args.plot}")
             client.set_contact("right", False)

@@ -85,12 +85,16 @@ def _number(name: str, value, *, positive: bool = False, nonneg: bool = False,
 class FrictionApproximation:
     """Algorithm 1 of the thesis. Parameters (SI): normal_force F_N,d > 0 (N), step k > 0 (N),
     period > 0 (s, default 1), hold_time >= 0 (s, default 0), max_tangential_force > 0 (N, optional),
-    timeout > 0 (s, optional), t0 (s, start time of period 1). Bad values raise ValueError naming
-    the argument."""
+    timeout > 0 (s, optional), t0 (s, start time of period 1), back_off (default False: the
+    thesis's rule, the increments go on while hold_time runs; True: after a drop the setpoint goes
+    back to the one at which the maximum was measured, so a robot's hand is not driven further into
+    sliding while the maximum is confirmed: it holds the tangential force measured at the drop,
+    about the kinetic friction force, so a sliding contact is not accelerated further). Bad values
+    raise ValueError naming the argument."""
 
     def __init__(self, normal_force: float, step: float, period: float = 1.0,
                  hold_time: float = 0.0, max_tangential_force: float | None = None,
-                 timeout: float | None = None, t0: float = 0.0) -> None:
+                 timeout: float | None = None, t0: float = 0.0, back_off: bool = False) -> None:
         self.normal_force = _number("normal_force", normal_force, positive=True)
         self.step = _number("step", step, positive=True)
         self.period = _number("period", period, positive=True)
@@ -102,7 +106,9 @@ class FrictionApproximation:
         if self.max_tangential_force is not None and self.step > self.max_tangential_force:
             raise ValueError(f"step ({self.step}) must not exceed max_tangential_force "
                              f"({self.max_tangential_force})")
+        self.back_off = bool(back_off)
         self._increments = 1          # F_T,d = increments * k
+        self._hold_setpoint: float | None = None   # back_off: F_T,d held after a drop (N)
         self._period_index = 1        # the period whose end is awaited
         self._f_t_max = 0.0           # line 2: F_T,max = 0
         self._f_n_at_max = math.nan
@@ -116,7 +122,19 @@ class FrictionApproximation:
     @property
     def setpoint(self) -> float:
         """F_T,d (N): the tangential force to apply now."""
+        if self._hold_setpoint is not None:
+            return self._hold_setpoint
         return self._increments * self.step
+
+    @property
+    def running_max(self) -> tuple[float, float, float]:
+        """(F_T,max N, F_N at the max N, time of the max s; nan before the first maximum) so far."""
+        return self._f_t_max, self._f_n_at_max, self._t_max
+
+    @property
+    def slip_pending(self) -> bool:
+        """A drop has been measured and hold_time is running."""
+        return self._slip_pending
 
     @property
     def normal_setpoint(self) -> float:
@@ -178,6 +196,7 @@ class FrictionApproximation:
             return
         if f_t > self._f_t_max:                 # line 11: still rising -> new maximum
             self._f_t_max, self._f_n_at_max, self._t_max = f_t, f_n, t
+            self._hold_setpoint = None
             self._slip_pending = False
         else:                                   # the drop: F_T,m <= F_T,max
             if not self._slip_pending and not math.isfinite(self._t_max):
@@ -186,6 +205,9 @@ class FrictionApproximation:
             self._slip_pending = True
         if self._slip_pending and t - self._t_max >= self.hold_time - TIME_EPS:
             return                              # update() ends the run ("slip")
+        if self._slip_pending and self.back_off:   # confirm the max without pushing on
+            self._hold_setpoint = max(0.0, min(f_t, self._increments * self.step))
+            return
         nxt = (self._increments + 1) * self.step   # line 4: F_T,d += k
         if self.max_tangential_force is not None and \
                 nxt > self.max_tangential_force * (1.0 + 1e-12):

@@ -9,14 +9,21 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def plot_run(records: list[dict], path: str | Path, mu_s_true: float | None = None, title: str = "") -> Path:
-    """records: dicts with elapsed (s), f_t, f_n, f_t_desired, f_n_desired (N), mu, mu_s. Writes a PNG."""
+def plot_run(records: list[dict], path: str | Path, mu_s_true: float | None = None, title: str = "",
+             truth: list[tuple[float, float, float]] | None = None) -> Path:
+    """records: dicts with elapsed (s), f_t, f_n, f_t_desired, f_n_desired (N), mu, mu_s. Writes a PNG.
+
+    truth: optional (elapsed s, true F_T N, true F_N N) from the simulator, drawn thin for comparison.
+    """
     t = [r["elapsed"] for r in records]
     fig, (ax_f, ax_mu) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
     ax_f.plot(t, [r["f_t"] for r in records], label="F_T measured (eq. 5.3)", color="tab:blue")
     ax_f.plot(t, [r["f_t_desired"] for r in records], "--", label="F_T,d", color="tab:blue", alpha=0.6)
     ax_f.plot(t, [r["f_n"] for r in records], label="F_N measured (eq. 5.3)", color="tab:orange")
     ax_f.plot(t, [r["f_n_desired"] for r in records], "--", label="F_N,d", color="tab:orange", alpha=0.6)
+    if truth:
+        ax_f.plot([x[0] for x in truth], [x[1] for x in truth], color="navy", lw=0.8, label="F_T true (sim)")
+        ax_f.plot([x[0] for x in truth], [x[2] for x in truth], color="saddlebrown", lw=0.8, label="F_N true (sim)")
     if mu_s_true is not None:
         ax_f.plot(t, [mu_s_true * r["f_n"] for r in records], ":", color="k", label="mu_s,true * F_N")
     ax_f.set_ylabel("hand force (N)")

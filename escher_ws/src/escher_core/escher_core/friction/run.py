@@ -8,6 +8,7 @@ ramped back to 0 before the run reports done.
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -35,6 +36,8 @@ class EstimationRequest:
     direction: str = "y"
     timeout: float = 120.0              # s of sim time
     ramp_down_time: float = 1.0         # s to bring F_T back to 0
+    back_off: bool = True               # hold the max's setpoint while hold_time confirms it (safer)
+    average_window: float = 0.25        # s: Algorithm 1 reads the mean force over this window
 
     @classmethod
     def from_service(cls, request, defaults: "EstimationRequest") -> "EstimationRequest":
@@ -47,7 +50,8 @@ class EstimationRequest:
                    max_tangential_force=(request.max_tangential_force if request.max_tangential_force != 0
                                          else defaults.max_tangential_force),
                    direction=request.direction or defaults.direction, timeout=defaults.timeout,
-                   ramp_down_time=defaults.ramp_down_time)
+                   ramp_down_time=defaults.ramp_down_time, back_off=defaults.back_off,
+                   average_window=defaults.average_window)
 
     def validate(self) -> str:
         """'' when the request is acceptable, else what is wrong and what is accepted."""
@@ -59,6 +63,8 @@ class EstimationRequest:
         for name, value, accepted in checks:
             if not math.isfinite(value) or value <= 0:
                 return f"{name} = {value} is not accepted: it must be finite and {accepted}"
+        if not math.isfinite(self.average_window) or not 0 <= self.average_window < self.step_period:
+            return f"average_window = {self.average_window} s must be in [0, step_period)"
         if not math.isfinite(self.hold_time) or self.hold_time < 0:
             return f"hold_time = {self.hold_time} is not accepted: it must be finite and >= 0 s"
         if self.step > self.max_tangential_force:
@@ -108,7 +114,9 @@ class EstimationRun:
         self.observer = HandForceObserver(model, request.hand, observer_config)
         self.algorithm = FrictionApproximation(
             request.normal_force, request.step, period=request.step_period, hold_time=request.hold_time,
-            max_tangential_force=request.max_tangential_force, timeout=request.timeout, t0=t0)
+            max_tangential_force=request.max_tangential_force, timeout=request.timeout, t0=t0,
+            back_off=request.back_off)
+        self.window: deque[tuple[float, float, float]] = deque()
         self.result: FrictionResult | None = None
         self.t_end: float | None = None
         self.f_t_at_end = 0.0
@@ -117,9 +125,17 @@ class EstimationRun:
         """Algorithm 1 line 5: f_e,d = [F_T,d along the axis, F_N,d along z] (palm frame, N)."""
         return f_t * self.axis + np.array([0.0, 0.0, self.request.normal_force])
 
+    def averaged(self, t: float, f_t: float, f_n: float) -> tuple[float, float]:
+        """Mean (F_T, F_N) over the last average_window s: what Algorithm 1 reads at a period end."""
+        self.window.append((t, f_t, f_n))
+        while self.window[0][0] < t - self.request.average_window + 1e-9:
+            self.window.popleft()
+        n = len(self.window)
+        return sum(w[1] for w in self.window) / n, sum(w[2] for w in self.window) / n
+
     def step(self, tick: SensorTick) -> RunOutput:
         f = self.observer(tick)
-        f_t, f_n = float(f @ self.axis), float(f[2])
+        f_t, f_n = self.averaged(tick.t, float(f @ self.axis), float(f[2]))
         alg = self.algorithm
         if self.result is None:
             if alg.update(tick.t, f_t, f_n):
@@ -132,15 +148,14 @@ class EstimationRun:
             fraction = (tick.t - self.t_end) / max(self.request.ramp_down_time, 1e-9)
             phase = "ramp_down" if fraction < 1.0 else "done"
             f_t_d = self.f_t_at_end * max(0.0, 1.0 - fraction)
-        f_t_max = alg.result.f_t_max if alg.done else alg._f_t_max
-        f_n_at_max = alg.result.f_n_at_max if alg.done else alg._f_n_at_max
-        t_max = alg.result.t_max if alg.done else alg._t_max
+        f_t_max, f_n_at_max, t_max = ((alg.result.f_t_max, alg.result.f_n_at_max, alg.result.t_max)
+                                      if alg.done else alg.running_max)
         mu_s = f_t_max / f_n_at_max if math.isfinite(f_n_at_max) and f_n_at_max > 0 else math.nan
         progress = Progress(
             t=tick.t, elapsed=tick.t - self.t0, f_t_desired=f_t_d, f_n_desired=self.request.normal_force,
             f_t=f_t, f_n=f_n, mu=f_t / f_n if f_n > 1e-6 else math.nan, mu_s=mu_s, f_t_max=f_t_max,
             f_n_at_max=f_n_at_max, t_max=t_max - self.t0 if math.isfinite(t_max) else math.nan,
-            slip_detected=bool(self.result.slip_detected) if self.result else bool(alg._slip_pending),
+            slip_detected=bool(self.result.slip_detected) if self.result else alg.slip_pending,
             phase=phase)
         return RunOutput(self.setpoint(f_t_d), progress, phase == "done", self.result)
 

@@ -54,8 +54,18 @@ HAND_ON_BOX: dict[str, float] = {
     **_arm("r", -0.3320, 0.0, -1.4794, 0.2406),
 }
 
+# Waypoints that bring the right palm onto the box top without sweeping through the box's near
+# face (x = 0.30 m): fold the forearm up first, then reach over the top to 0.15 m above the
+# landing point (palm flat, same planar IK), then descend. Straight joint-space segments between
+# them keep the pad corners at least 3.8 cm clear of the box (checked with Pinocchio).
+ARM_FOLDED: dict[str, float] = {**NOMINAL_STANCE, **_arm("r", 0.1, 0.0, -2.3, 1.4)}
+ABOVE_BOX: dict[str, float] = {**NOMINAL_STANCE, **_arm("r", -0.5697, 0.0, -1.7476, 0.7465)}
+HAND_TO_BOX_PATH: tuple[str, ...] = ("nominal_stance", "arm_folded", "above_box", "hand_on_box")
+
 POSTURES: dict[str, dict[str, float]] = {"nominal_stance": NOMINAL_STANCE,
-                                         "hand_on_box": HAND_ON_BOX}
+                                         "hand_on_box": HAND_ON_BOX,
+                                         "arm_folded": ARM_FOLDED,
+                                         "above_box": ABOVE_BOX}
 
 
 def posture_vector(posture: str | Mapping[str, float], joint_names: Sequence[str]) -> np.ndarray:
