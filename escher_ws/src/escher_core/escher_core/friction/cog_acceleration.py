@@ -9,7 +9,12 @@ from escher_core.friction.hand_force import GRAVITY
 
 
 class CogAcceleration:
-    """xdd_cog (m/s^2, world) = 0.5 * KF(R_imu f_imu + g) + 0.5 * LP(d/dt vcom).
+    """xdd_cog (m/s^2, world) = 0.5 * KF(R_imu f_imu + g - b) + 0.5 * LP(d/dt vcom).
+
+    b is the IMU's accelerometer bias, estimated while `calibrating` is set (the robot quasi-static)
+    as the mean of (R_imu f_imu + g) - d/dt vcom: the kinematic acceleration has no bias, so over a
+    calm second the difference averages to the bias. Beyond the thesis (its fusion keeps the bias:
+    0.02 m/s^2 on 77 kg is 0.8 N of hand force).
 
     imu_std: IMU specific-force noise (m/s^2); jerk_std: the Kalman model's random-walk rate
     (m/s^3); kinematic_cutoff_hz: low-pass of the finite-differenced CoM velocity.
@@ -21,11 +26,30 @@ class CogAcceleration:
         self.imu_filter = RandomWalkKalman(imu_std, jerk_std, dt)
         self.kinematic_filter = LowPass(kinematic_cutoff_hz, dt)
         self.previous_vcom: np.ndarray | None = None
+        self.calibrating = False
+        self.bias = np.zeros(3)
+        self._bias_sum = np.zeros(3)
+        self._bias_n = 0
+
+    def start_calibration(self) -> None:
+        self.calibrating, self._bias_sum, self._bias_n = True, np.zeros(3), 0
+
+    def finish_calibration(self) -> np.ndarray:
+        """Fix the bias (m/s^2, world) from the calibration samples; returns it."""
+        self.calibrating = False
+        if self._bias_n:
+            self.bias = self._bias_sum / self._bias_n
+            self.imu_filter.x = None if self.imu_filter.x is None else self.imu_filter.x - self.bias
+        return self.bias
 
     def __call__(self, specific_force: np.ndarray, imu_rotation: np.ndarray, vcom: np.ndarray) -> np.ndarray:
-        a_imu = self.imu_filter(imu_rotation @ np.asarray(specific_force) + GRAVITY)
+        raw_imu = imu_rotation @ np.asarray(specific_force) + GRAVITY
         vcom = np.asarray(vcom, dtype=float)
         raw = np.zeros(3) if self.previous_vcom is None else (vcom - self.previous_vcom) / self.dt
         self.previous_vcom = vcom.copy()
+        if self.calibrating:
+            self._bias_sum += raw_imu - raw
+            self._bias_n += 1
+        a_imu = self.imu_filter(raw_imu - self.bias)
         a_kin = self.kinematic_filter(raw)
         return 0.5 * a_imu + 0.5 * a_kin

@@ -38,6 +38,7 @@ class EstimationRequest:
     ramp_down_time: float = 1.0         # s to bring F_T back to 0
     back_off: bool = True               # hold the max's setpoint while hold_time confirms it (safer)
     average_window: float = 0.25        # s: Algorithm 1 reads the mean force over this window
+    calibration_time: float = 1.0       # s at F_T,d = 0 first, to estimate the IMU bias
 
     @classmethod
     def from_service(cls, request, defaults: "EstimationRequest") -> "EstimationRequest":
@@ -51,7 +52,7 @@ class EstimationRequest:
                                          else defaults.max_tangential_force),
                    direction=request.direction or defaults.direction, timeout=defaults.timeout,
                    ramp_down_time=defaults.ramp_down_time, back_off=defaults.back_off,
-                   average_window=defaults.average_window)
+                   average_window=defaults.average_window, calibration_time=defaults.calibration_time)
 
     def validate(self) -> str:
         """'' when the request is acceptable, else what is wrong and what is accepted."""
@@ -63,6 +64,8 @@ class EstimationRequest:
         for name, value, accepted in checks:
             if not math.isfinite(value) or value <= 0:
                 return f"{name} = {value} is not accepted: it must be finite and {accepted}"
+        if not math.isfinite(self.calibration_time) or self.calibration_time < 0:
+            return f"calibration_time = {self.calibration_time} s must be finite and >= 0"
         if not math.isfinite(self.average_window) or not 0 <= self.average_window < self.step_period:
             return f"average_window = {self.average_window} s must be in [0, step_period)"
         if not math.isfinite(self.hold_time) or self.hold_time < 0:
@@ -114,8 +117,11 @@ class EstimationRun:
         self.observer = HandForceObserver(model, request.hand, observer_config)
         self.algorithm = FrictionApproximation(
             request.normal_force, request.step, period=request.step_period, hold_time=request.hold_time,
-            max_tangential_force=request.max_tangential_force, timeout=request.timeout, t0=t0,
-            back_off=request.back_off)
+            max_tangential_force=request.max_tangential_force, timeout=request.timeout,
+            t0=t0 + request.calibration_time, back_off=request.back_off)
+        self.t_calibrated = t0 + request.calibration_time
+        if request.calibration_time > 0:
+            self.observer.cog.start_calibration()
         self.window: deque[tuple[float, float, float]] = deque()
         self.result: FrictionResult | None = None
         self.t_end: float | None = None
@@ -137,17 +143,19 @@ class EstimationRun:
         f = self.observer(tick)
         f_t, f_n = self.averaged(tick.t, float(f @ self.axis), float(f[2]))
         alg = self.algorithm
-        if self.result is None:
-            if alg.update(tick.t, f_t, f_n):
-                self.result = alg.result
-                self.t_end = tick.t
-                self.f_t_at_end = alg.setpoint
-        if self.result is None:
-            phase, f_t_d = "estimating", alg.setpoint
+        if tick.t < self.t_calibrated - 1e-9:      # F_T,d = 0 while the IMU bias is estimated
+            phase, f_t_d = "calibrating", 0.0
         else:
-            fraction = (tick.t - self.t_end) / max(self.request.ramp_down_time, 1e-9)
-            phase = "ramp_down" if fraction < 1.0 else "done"
-            f_t_d = self.f_t_at_end * max(0.0, 1.0 - fraction)
+            if self.observer.cog.calibrating:
+                self.observer.cog.finish_calibration()
+            if self.result is None and alg.update(tick.t, f_t, f_n):
+                self.result, self.t_end, self.f_t_at_end = alg.result, tick.t, alg.setpoint
+            if self.result is None:
+                phase, f_t_d = "estimating", alg.setpoint
+            else:                                  # bring F_T back to 0
+                fraction = (tick.t - self.t_end) / max(self.request.ramp_down_time, 1e-9)
+                phase = "ramp_down" if fraction < 1.0 else "done"
+                f_t_d = self.f_t_at_end * max(0.0, 1.0 - fraction)
         f_t_max, f_n_at_max, t_max = ((alg.result.f_t_max, alg.result.f_n_at_max, alg.result.t_max)
                                       if alg.done else alg.running_max)
         mu_s = f_t_max / f_n_at_max if math.isfinite(f_n_at_max) and f_n_at_max > 0 else math.nan
