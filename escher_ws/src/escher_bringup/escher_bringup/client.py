@@ -14,6 +14,8 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
+from escher_core.sim.posture import HAND_TO_BOX_PATH, POSTURES
+
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
@@ -22,9 +24,9 @@ class GraphError(RuntimeError):
 
 
 class GraphClient:
-    def __init__(self, name: str = "escher_cli"):
+    def __init__(self, name: str = "escher_cli", domain_id: int | None = None):
         self.context = Context()
-        rclpy.init(context=self.context)
+        rclpy.init(context=self.context, domain_id=domain_id)
         self.node = rclpy.create_node(name, context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
@@ -109,6 +111,33 @@ class GraphClient:
         value = res.values[0]
         return {1: value.bool_value, 2: value.integer_value, 3: value.double_value,
                 4: value.string_value}.get(value.type)
+
+    def request_behavior(self, behavior: str, attempts: int = 20) -> None:
+        """set_behavior, retried while the motion manager waits for a stable stance (sim time passes)."""
+        for _ in range(attempts):
+            res = self.set_behavior(behavior)
+            if res.success:
+                return
+            if not any(w in res.message for w in ("stable", "state estimate", "stood")):
+                break
+            self.wait_sim(0.5)
+        raise GraphError(f"set_behavior {behavior}: {res.message}")
+
+    def move_posture(self, start: dict, goal: dict, duration: float) -> None:
+        """Joint teleop: a smooth (minimum-jerk) posture trajectory over `duration` s of sim time."""
+        t0 = self.sim_time
+        while True:
+            s = min(1.0, (self.sim_time - t0) / duration)
+            blend = 10 * s**3 - 15 * s**4 + 6 * s**5
+            self.publish_posture({n: start[n] + blend * (goal[n] - start[n]) for n in goal})
+            if s >= 1.0:
+                return
+            self.spin_until(lambda: False, 0.05)
+
+    def hand_to_box(self, segment_time: float = 2.0) -> None:
+        """The right palm onto the box top along the waypoints of escher_core.sim.posture."""
+        for start, goal in zip(HAND_TO_BOX_PATH, HAND_TO_BOX_PATH[1:]):
+            self.move_posture(POSTURES[start], POSTURES[goal], segment_time)
 
     def publish_posture(self, target: dict[str, float]) -> None:
         msg = JointState(name=list(target), position=[float(v) for v in target.values()])

@@ -1,4 +1,4 @@
-"""`escher bag info|plot|estimate PATH`: offline bag tools, no ROS process needed.
+"""`escher bag info|plot|estimate|trim PATH`: offline bag tools, no ROS process needed.
 
 Every bag problem is reported as one line `escher bag <cmd>: error: bag <file>: <problem>` on
 stderr with exit status 1, never a traceback.
@@ -40,6 +40,11 @@ def register(subparsers) -> None:
     est.add_argument("--json", action="store_true", help="print the result as JSON")
     est.set_defaults(func=_guarded(run_estimate))
 
+    trim = sub.add_parser("trim", help="keep only the estimation run (zstd-compressed MCAP), e.g. for bags/")
+    trim.add_argument("path", help="rosbag2 directory or .mcap file")
+    trim.add_argument("-o", "--output", required=True, help=".mcap file to write")
+    trim.set_defaults(func=_guarded(run_trim))
+
 
 def _guarded(func):
     """Turn BagError (and bad arguments found late) into one stderr line and exit status 1."""
@@ -54,6 +59,13 @@ def _guarded(func):
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
             return 0
     return run
+
+
+def run_trim(args: argparse.Namespace) -> int:
+    from escher_core.bag.trim import trim_to_run
+    done = trim_to_run(args.path, args.output)
+    print(f"{args.output}: {done['messages']} messages, {done['bytes'] / 1e6:.1f} MB")
+    return 0
 
 
 def run_info(args: argparse.Namespace) -> int:

@@ -18,7 +18,6 @@ from escher_bringup.commands.launch import graph_nodes
 from escher_bringup.commands.validate import finite_positive
 from escher_core import paths
 from escher_core.friction.plot import plot_run, record_of
-from escher_core.sim.posture import HAND_TO_BOX_PATH, POSTURES
 
 
 def say(text: str) -> None:
@@ -34,31 +33,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--plot", metavar="PNG", default=str(paths.repo_root() / "build" / "demo" / "estimate.png"),
                    help="plot of F_T, F_N and mu over time (default build/demo/estimate.png)")
     p.set_defaults(func=run)
-
-
-def move_arm(client, start: dict, goal: dict, duration: float) -> None:
-    """Joint teleop of the arm: a smooth (min-jerk) posture trajectory over `duration` s of sim time."""
-    t0 = client.sim_time
-    while True:
-        s = min(1.0, (client.sim_time - t0) / duration)
-        blend = 10 * s**3 - 15 * s**4 + 6 * s**5
-        client.publish_posture({n: start[n] + blend * (goal[n] - start[n]) for n in goal})
-        if s >= 1.0:
-            return
-        client.spin_until(lambda: False, 0.05)
-
-
-def request_behavior(client, behavior: str, attempts: int = 20) -> None:
-    """set_behavior, retried while the motion manager waits for a stable stance (sim time passes)."""
-    from escher_bringup.client import GraphError
-    for _ in range(attempts):
-        res = client.set_behavior(behavior)
-        if res.success:
-            return
-        if "stable" not in res.message and "state estimate" not in res.message and "stood" not in res.message:
-            break
-        client.wait_sim(0.5)
-    raise GraphError(f"set_behavior {behavior}: {res.message}")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -78,12 +52,11 @@ def run(args: argparse.Namespace) -> int:
             if graph.dead():
                 raise GraphError(f"{graph.dead()} exited: see build/logs/")
             for behavior in ("stand", "stand_manipulate"):
-                request_behavior(client, behavior)
+                client.request_behavior(behavior)
                 say(f"behavior -> {behavior}")
                 client.wait_sim(1.5)
             say("right palm to the box top (joint teleop)")
-            for start, goal in zip(HAND_TO_BOX_PATH, HAND_TO_BOX_PATH[1:]):
-                move_arm(client, POSTURES[start], POSTURES[goal], 2.0)
+            client.hand_to_box()
             client.wait_sim(1.0)
             res = client.set_contact("right", True, args.normal_force)
             if not res.success:

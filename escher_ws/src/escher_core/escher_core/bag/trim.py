@@ -1,0 +1,72 @@
+"""Cut a recorded run down to what an offline re-estimation needs, as a zstd-compressed MCAP.
+
+Keeps the chosen topics between two log times, with their schemas, channel metadata
+(offered_qos_profiles) and the rosbag2 metadata record, so the result is still a ROS 2 bag that
+rosbag2, Foxglove and `escher bag` open. Used to make the small sample in bags/.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from mcap.reader import make_reader
+from mcap.writer import CompressionType, Writer
+
+from escher_core.bag.errors import BagError
+from escher_core.bag.reader import find_mcap
+
+
+def trim_bag(source: str | Path, output: str | Path, topics: list[str], start_ns: int, stop_ns: int) -> dict:
+    """Write the messages of `topics` with start_ns <= log time <= stop_ns to `output` (.mcap).
+
+    Returns {"messages": n, "bytes": size of the output}.
+    """
+    src = find_mcap(source)
+    output = Path(output)
+    output.parent.mkdir(parents=True, exist_ok=True)
+    count = 0
+    try:
+        with open(src, "rb") as f_in, open(output, "wb") as f_out:
+            reader = make_reader(f_in)
+            header = reader.get_header()
+            writer = Writer(f_out, compression=CompressionType.ZSTD, chunk_size=4 * 1024 * 1024)
+            writer.start(profile=header.profile, library="escher bag trim")
+            summary = reader.get_summary()
+            schema_ids, channel_ids = {}, {}
+            for channel in summary.channels.values():
+                if channel.topic not in topics:
+                    continue
+                schema = summary.schemas[channel.schema_id]
+                if schema.id not in schema_ids:
+                    schema_ids[schema.id] = writer.register_schema(schema.name, schema.encoding, schema.data)
+                channel_ids[channel.id] = writer.register_channel(
+                    channel.topic, channel.message_encoding, schema_ids[schema.id], dict(channel.metadata))
+            for record in reader.iter_metadata():
+                writer.add_metadata(record.name, dict(record.metadata))
+            for _, channel, message in reader.iter_messages(topics=topics, start_time=start_ns,
+                                                              end_time=stop_ns + 1, log_time_order=True):
+                writer.add_message(channel_ids[channel.id], message.log_time, message.data,
+                                   message.publish_time, message.sequence)
+                count += 1
+            writer.finish()
+    except (OSError, ValueError, KeyError) as err:
+        raise BagError(f"bag {src}: cannot trim to {output}: {err}") from None
+    return {"messages": count, "bytes": output.stat().st_size}
+
+
+# what an offline re-estimation reads, plus the true hand wrench for plots
+RUN_TOPICS = ["/joint_states", "/pelvis/odom", "/left_ankle_ft/wrench", "/right_ankle_ft/wrench",
+              "/pelvis_imu/imu", "/friction_estimator/progress", "/friction_estimator/result",
+              "/motion_manager/state", "/ground_truth/right_hand/wrench", "/ground_truth/left_hand/wrench"]
+
+
+def trim_to_run(source: str | Path, output: str | Path, margin: float = 0.1) -> dict:
+    """Keep the recorded estimation run (its first tick - margin s to its result + margin s)."""
+    from escher_core.bag.reader import BagReader
+    with BagReader(source) as reader:
+        results = [m for _, _, m in reader.messages(["/friction_estimator/result"])]
+    if not results:
+        raise BagError(f"bag {source}: no /friction_estimator/result: not a recorded estimation run")
+    last = results[-1]
+    start = int(round((last.start_time - margin) * 1e9))
+    stop = int(round((last.start_time + last.elapsed + margin) * 1e9))
+    return trim_bag(source, output, RUN_TOPICS, start, stop)

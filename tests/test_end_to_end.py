@@ -1,0 +1,59 @@
+"""The whole story as a user runs it (issues 6 and 7): `escher demo` launches the four nodes as
+separate processes over DDS, stands, puts the palm on the box, estimates mu_s from the ankle
+sensors, widens the controller's cone; the recorded bag re-estimates offline to the same value."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from rosgraph import ros_env
+
+pytestmark = [pytest.mark.dds, pytest.mark.slow]
+MU_S, MU_K = 0.5, 0.4
+
+
+def escher(*args: str, domain: int, timeout: float = 2400) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "escher_bringup.cli", *args], capture_output=True, text=True,
+                          timeout=timeout, env=ros_env(domain))
+
+
+def demo(domain: int, *args: str) -> dict:
+    out = escher("demo", "--json", "--mu-s", str(MU_S), "--mu-k", str(MU_K), *args, domain=domain)
+    assert out.returncode == 0, out.stderr[-4000:]
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("e2e")
+    result = demo(66, "--normal-force", "15", "--step", "0.5", "--record", str(folder / "run"),
+                  "--plot", str(folder / "run.png"))
+    return result, folder
+
+
+def test_estimate_lies_in_the_thesis_window_and_widens_the_cone(recorded):
+    result, folder = recorded
+    assert result["success"] and not result["fell"]
+    assert 0.45 <= result["mu_s_estimate"] <= 0.505          # thesis 5.4.2: 0.481 for mu_s 0.5
+    assert result["controller_mu_before"] == pytest.approx(0.2)
+    assert result["controller_mu_after"] == pytest.approx(result["mu_s_estimate"], abs=1e-12)
+    assert (folder / "run.png").stat().st_size > 10_000
+
+
+def test_offline_estimate_of_the_recorded_run_equals_the_live_one(recorded):
+    result, folder = recorded
+    out = escher("bag", "estimate", str(folder / "run"), "--json", domain=67, timeout=600)
+    assert out.returncode == 0, out.stderr
+    offline = json.loads(out.stdout)
+    assert offline["mu_s"] == pytest.approx(result["mu_s_estimate"], abs=1e-6)
+    assert offline["live_mu_s"] == pytest.approx(result["mu_s_estimate"], abs=1e-12)
+
+
+def test_a_large_step_underestimates():
+    result = demo(68, "--normal-force", "15", "--step", "2.0")   # thesis 5.4.2: 0.429 at k = 2 N
+    assert result["success"] and not result["fell"]
+    assert result["mu_s_estimate"] < MU_S
+    assert result["controller_mu_after"] == pytest.approx(result["mu_s_estimate"], abs=1e-12)
