@@ -2,7 +2,8 @@
 
 Owns time. Each tick it publishes /clock and the sensors stamped with the tick's sim time, then
 (lockstep, the default) waits for the effort command answering that stamp before it steps the
-physics, so a run is deterministic and as fast as the machine allows. Until a controller has
+physics, so a run is deterministic and as fast as the machine allows (tools/bench_lockstep.py
+measures it; the wait blocks on the command subscription, the messages are built once and refilled). Until a controller has
 sent a valid command, or while joint hold is forced, the robot is held by joint PD to the
 nominal stance (stand-prep) and the loop does not wait. A controller that falls silent for
 `command_timeout` s (wall time) is dropped with a warning and the robot goes back to joint hold.
@@ -15,6 +16,8 @@ Services: ~/apply_wrench (escher_interfaces/ApplyWrench), ~/set_joint_hold (std_
 """
 from __future__ import annotations
 
+import array
+import contextlib
 import dataclasses
 import math
 import sys
@@ -27,11 +30,12 @@ from escher_interfaces.srv import ApplyWrench
 from geometry_msgs.msg import PointStamped, Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
-from std_msgs.msg import Bool
+from std_msgs.msg import Bool, Header
 from std_srvs.srv import SetBool
 
 from escher_core.sim.scenario import Scenario, load_scenario
@@ -57,6 +61,57 @@ def fill_vector(target, values) -> None:
 
 def fill_quaternion(target, xyzw) -> None:
     target.x, target.y, target.z, target.w = (float(v) for v in xyzw)
+
+
+def float_array(values: np.ndarray) -> array.array:
+    """values as array.array('d'): a message's float64 sequence takes it without a per-element check."""
+    out = array.array("d")
+    out.frombytes(np.ascontiguousarray(values, dtype=float).tobytes())
+    return out
+
+
+def publish_if_heard(publisher, msg) -> None:
+    """Publish unless no subscription is matched: the topics are volatile, so nobody could ever
+    receive it (a DDS write costs 10-40 us even then, measured in the lockstep loop)."""
+    if publisher.get_subscription_count():
+        publisher.publish(msg)
+
+
+class ReadyWaiter:
+    """An rcl wait set over fixed subscriptions and services: wait() returns as soon as one of them
+    has a message or request to take. Far cheaper than an executor spin_once (about 1 ms of Python
+    here: it rebuilds a wait set over every service, subscription and QoS event of the node) and,
+    unlike a sleep-poll, it wakes when the message arrives."""
+
+    def __init__(self, node: Node, subscriptions=(), services=()) -> None:
+        self.subscriptions, self.services = list(subscriptions), list(services)
+        with node.context.handle:
+            self.wait_set = _rclpy.WaitSet(len(self.subscriptions), 0, 0, 0, len(self.services), 0,
+                                           node.context.handle)
+
+    def wait(self, timeout: float) -> bool:
+        """Block up to `timeout` s (wall time); True if something is ready to take."""
+        with contextlib.ExitStack() as handles:
+            ws = self.wait_set
+            ws.clear_entities()
+            for sub in self.subscriptions:
+                handles.enter_context(sub.handle)
+                ws.add_subscription(sub.handle)
+            for srv in self.services:
+                handles.enter_context(srv.handle)
+                ws.add_service(srv.handle)
+            ws.wait(int(timeout * 1e9))
+            return bool(ws.get_ready_entities("subscription") or ws.get_ready_entities("service"))
+
+    def destroy(self) -> None:
+        self.wait_set.destroy_when_not_in_use()
+
+
+def take(subscription):
+    """The next queued message of `subscription`, or None (no executor involved)."""
+    with subscription.handle:
+        taken = subscription.handle.take_message(subscription.msg_type, False)
+    return None if taken is None else taken[0]
 
 
 def scenario_with_overrides(p: dict) -> Scenario:
@@ -127,11 +182,17 @@ class CommsManager(Node):
         # taken directly in the loop (poll_commands): far cheaper than an executor spin per tick
         self.command_sub = self.create_subscription(JointState, "/comms_manager/effort_commands",
                                                     self.on_command, COMMAND_QOS)
+        self.command_waiter = ReadyWaiter(self, subscriptions=[self.command_sub])
+        self.make_messages()
         self.ground_truth_every = max(1, int(round(p["control_rate"] / max(p["ground_truth_rate"], 1e-9))))
         self.spin_every = max(1, int(round(p["control_rate"] / max(p["service_rate"], 1e-9))))
         self.tick = 0
         self.create_service(ApplyWrench, "~/apply_wrench", self.on_apply_wrench)
         self.create_service(SetBool, "~/set_joint_hold", self.on_set_joint_hold)
+        # the executor is spun only when a request (ours or a parameter service's) is waiting, and
+        # once per second of sim time for the rest (QoS event callbacks)
+        self.service_waiter = ReadyWaiter(self, services=self.services)
+        self.full_spin_every = max(1, int(round(p["control_rate"])))
         self.get_logger().info(
             f"scenario '{p['scenario']}', physics {p['physics_rate']:.0f} Hz, control {p['control_rate']:.0f} Hz, "
             f"{'lockstep' if p['lockstep'] else 'real time'}; robot in joint hold until a controller commands")
@@ -152,17 +213,16 @@ class CommsManager(Node):
 
     def poll_commands(self) -> None:
         """Take every queued effort command without an executor spin."""
-        while True:
-            with self.command_sub.handle:
-                taken = self.command_sub.handle.take_message(JointState, False)
-            if taken is None:
-                return
-            self.on_command(taken[0])
+        while (msg := take(self.command_sub)) is not None:
+            self.on_command(msg)
 
     def validate_command(self, msg: JointState) -> tuple[np.ndarray | None, str]:
         """Efforts in world joint order, or None and why the command is malformed."""
         if len(msg.name) != len(msg.effort):
             return None, f"{len(msg.name)} names but {len(msg.effort)} efforts"
+        if msg.name == self.joint_names:   # the usual case: the order of /joint_states
+            efforts = np.array(msg.effort, dtype=float)
+            return (efforts, "") if np.isfinite(efforts).all() else (None, "efforts contain NaN or infinity")
         unknown = [n for n in msg.name if n not in self.joint_index]
         if unknown:
             return None, f"unknown joints {unknown[:3]} (accepted: the {len(self.joint_names)} joints of /joint_states)"
@@ -198,72 +258,86 @@ class CommsManager(Node):
         return response
 
     # --- sensors ---------------------------------------------------------------------------
+    def make_messages(self) -> None:
+        """The published messages, built once (frame ids, joint names); each tick refills them."""
+        self.msg_clock = Clock()
+        self.msg_odom = Odometry(header=Header(frame_id="world"), child_frame_id="pelvis")
+        self.msg_ft = {s: WrenchStamped(header=Header(frame_id=f"{s[0]}_ankle_ft")) for s in ("left", "right")}
+        self.msg_imu = Imu(header=Header(frame_id="pelvis_imu"))
+        self.msg_joints = JointState(name=self.joint_names)
+        self.msg_gt_wrench = {h: WrenchStamped(header=Header(frame_id=f"{h[0]}_palm")) for h in HANDS}
+        self.msg_gt_slip = {h: Vector3Stamped(header=Header(frame_id=f"{h[0]}_palm")) for h in HANDS}
+        self.msg_gt_com = PointStamped(header=Header(frame_id="world"))
+
     def publish_sensors(self) -> None:
         t = to_time(self.world.time)
-        self.pub_clock.publish(Clock(clock=t))
+        self.msg_clock.clock = t
+        publish_if_heard(self.pub_clock, self.msg_clock)
         state = self.world.state()
-        q, v, effort = state.q, state.v, state.tau
+        q, v = state.q, state.v
 
-        odom = Odometry()
-        odom.header.stamp, odom.header.frame_id, odom.child_frame_id = t, "world", "pelvis"
+        odom = self.msg_odom
+        odom.header.stamp = t
         fill_vector(odom.pose.pose.position, q[0:3])
         fill_quaternion(odom.pose.pose.orientation, q[3:7])
         fill_vector(odom.twist.twist.linear, v[0:3])
         fill_vector(odom.twist.twist.angular, v[3:6])
-        self.pub_odom.publish(odom)
+        publish_if_heard(self.pub_odom, odom)
 
         for side in ("left", "right"):
             force, torque = self.world.ankle_wrench(side)
-            msg = WrenchStamped()
-            msg.header.stamp, msg.header.frame_id = t, f"{side[0]}_ankle_ft"
+            msg = self.msg_ft[side]
+            msg.header.stamp = t
             fill_vector(msg.wrench.force, force)
             fill_vector(msg.wrench.torque, torque)
-            self.pub_ft[side].publish(msg)
+            publish_if_heard(self.pub_ft[side], msg)
 
         reading = self.world.imu()
-        imu = Imu()
-        imu.header.stamp, imu.header.frame_id = t, "pelvis_imu"
+        imu = self.msg_imu
+        imu.header.stamp = t
         fill_vector(imu.linear_acceleration, reading.specific_force)
         fill_vector(imu.angular_velocity, reading.angular_velocity)
         fill_quaternion(imu.orientation, reading.orientation)
-        self.pub_imu.publish(imu)
+        publish_if_heard(self.pub_imu, imu)
 
+        # joint states after the sensors a controller may use: a controller answers a tick once it
+        # has them
+        js = self.msg_joints
+        js.header.stamp = t
+        js.position = float_array(q[7:])
+        js.velocity = float_array(v[6:])
+        js.effort = float_array(state.tau)
+        publish_if_heard(self.pub_joints, js)
+
+        # ground truth (tests and plots only) after: built while the controller computes
         if self.tick % self.ground_truth_every == 0:
             self.publish_ground_truth(t)
-
-        # joint states last: a controller answers a tick once it has them
-        js = JointState()
-        js.header.stamp = t
-        js.name = self.joint_names
-        js.position = q[7:].tolist()
-        js.velocity = v[6:].tolist()
-        js.effort = effort.tolist()
-        self.pub_joints.publish(js)
 
     def publish_ground_truth(self, t: Time) -> None:
         truth = self.world.ground_truth()
         for hand in HANDS:
             palm = truth.palms[hand]
-            w = WrenchStamped()
-            w.header.stamp, w.header.frame_id = t, f"{hand[0]}_palm"
+            w = self.msg_gt_wrench[hand]
+            w.header.stamp = t
             fill_vector(w.wrench.force, palm.force)
             fill_vector(w.wrench.torque, palm.torque)
-            self.pub_gt_wrench[hand].publish(w)
-            s = Vector3Stamped()
-            s.header.stamp, s.header.frame_id = t, f"{hand[0]}_palm"
+            publish_if_heard(self.pub_gt_wrench[hand], w)
+            s = self.msg_gt_slip[hand]
+            s.header.stamp = t
             fill_vector(s.vector, palm.slip_velocity)
-            self.pub_gt_slip[hand].publish(s)
-            self.pub_gt_sliding[hand].publish(Bool(data=bool(palm.sliding)))
-        com = PointStamped()
-        com.header.stamp, com.header.frame_id = t, "world"
+            publish_if_heard(self.pub_gt_slip[hand], s)
+            publish_if_heard(self.pub_gt_sliding[hand], Bool(data=bool(palm.sliding)))
+        com = self.msg_gt_com
+        com.header.stamp = t
         fill_vector(com.point, truth.com)
-        self.pub_gt_com.publish(com)
+        publish_if_heard(self.pub_gt_com, com)
 
     # --- the loop --------------------------------------------------------------------------
-    def wait_for_command(self, executor: SingleThreadedExecutor, stamp_ns: int) -> np.ndarray | None:
-        """Spin until the command answering `stamp_ns` arrives; None on timeout (controller dropped)."""
+    def wait_for_command(self, stamp_ns: int) -> np.ndarray | None:
+        """Block until the command answering `stamp_ns` arrives; None on timeout (controller dropped)."""
         timeout = float(self.params["command_timeout"])
         while rclpy.ok():
+            self.poll_commands()
             if stamp_ns in self.pending:
                 return self.pending.pop(stamp_ns)
             if self.forced_hold:
@@ -275,8 +349,7 @@ class CommsManager(Node):
                 self.get_logger().warn(
                     f"no effort command for {timeout:.2f} s: controller dropped, robot back in joint hold")
                 return None
-            time.sleep(2e-5)
-            self.poll_commands()
+            self.command_waiter.wait(min(timeout, 0.01))   # short slices: rclpy.ok() stays watched
         return None
 
     def run(self, executor: SingleThreadedExecutor) -> None:
@@ -286,14 +359,15 @@ class CommsManager(Node):
         while rclpy.ok() and (duration <= 0 or self.world.time - sim_start < duration - 1e-9):
             stamp_ns = int(round(self.world.time * 1e9))
             self.publish_sensors()
-            if self.tick % self.spin_every == 0:
+            if self.tick % self.spin_every == 0 and (self.service_waiter.wait(0.0)
+                                                     or self.tick % self.full_spin_every == 0):
                 executor.spin_once(timeout_sec=0.0)   # services, parameters
             self.poll_commands()
             self.tick += 1
             efforts = None
             if self.controller_active and not self.forced_hold:
                 if lockstep:
-                    efforts = self.wait_for_command(executor, stamp_ns)
+                    efforts = self.wait_for_command(stamp_ns)
                 elif self.pending:
                     efforts = self.pending[max(self.pending)]
                     self.last_efforts = efforts
@@ -324,6 +398,8 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         pass
     finally:
+        node.command_waiter.destroy()
+        node.service_waiter.destroy()
         node.destroy_node()
         rclpy.try_shutdown()
     return 0

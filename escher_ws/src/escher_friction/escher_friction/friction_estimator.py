@@ -71,6 +71,7 @@ class FrictionEstimator(Node):
         # the hand's friction in the controller while probing: the controller must be allowed to
         # push past the surface's cone to find it (thesis 5.4); the estimate replaces it afterwards
         self.declare_parameter("probe_friction", 2.0)
+        self.declare_parameter("sensor_timeout", 10.0)           # s of wall time without a sensor tick
         self.model = RobotModel()
         self.assembler = TickAssembler(self.model.joint_names)
         self.lock = threading.Lock()
@@ -120,6 +121,7 @@ class FrictionEstimator(Node):
                 if self.run.t0 < 0:
                     self.run = self.start_run(self.run.request, tick.t)
                 out = self.run.step(tick)
+                self.last_tick_wall = time.monotonic()
                 self.last_output = out
                 self.ticks_in_run += 1
                 if self.abort_reason:
@@ -184,12 +186,13 @@ class FrictionEstimator(Node):
         self.call_quietly(self.safeguard, SetBool.Request(data=True))
         previous_mu = self.get_controller_friction(req.hand)
         self.set_controller_friction(req.hand, float(self.get_parameter("probe_friction").value))
-        wall_limit = 20.0 * req.timeout + 60.0
-        start = time.monotonic()
+        silence = float(self.get_parameter("sensor_timeout").value)
+        self.last_tick_wall = time.monotonic()
         while not self.finished.wait(0.1):
-            if time.monotonic() - start > wall_limit or not rclpy.ok():
+            if time.monotonic() - self.last_tick_wall > silence or not rclpy.ok():
                 with self.lock:
-                    self.abort_reason = self.abort_reason or "no sensor data: the simulation stopped"
+                    self.abort_reason = self.abort_reason or (
+                        f"no sensor data for {silence:.0f} s: the simulation (or replay) stopped")
                     self.finished.set()
         self.call_quietly(self.safeguard, SetBool.Request(data=False))
         return self.respond(response, previous_mu)

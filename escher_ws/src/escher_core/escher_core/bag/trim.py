@@ -15,8 +15,13 @@ from escher_core.bag.errors import BagError
 from escher_core.bag.reader import find_mcap
 
 
-def trim_bag(source: str | Path, output: str | Path, topics: list[str], start_ns: int, stop_ns: int) -> dict:
+def trim_bag(source: str | Path, output: str | Path, topics: list[str], start_ns: int, stop_ns: int,
+             latched: tuple[str, ...] = (), latched_lead_ns: int = 500_000_000) -> dict:
     """Write the messages of `topics` with start_ns <= log time <= stop_ns to `output` (.mcap).
+
+    For each topic in `latched` (state published on change, transient local), the last message
+    before start_ns is kept too, logged `latched_lead_ns` ahead of start_ns, so the cut still says
+    the state it began in, before its first sensor tick.
 
     Returns {"messages": n, "bytes": size of the output}.
     """
@@ -42,6 +47,16 @@ def trim_bag(source: str | Path, output: str | Path, topics: list[str], start_ns
                     channel.topic, channel.message_encoding, schema_ids[schema.id], dict(channel.metadata))
             for record in reader.iter_metadata():
                 writer.add_metadata(record.name, dict(record.metadata))
+            for topic in latched:
+                before = None
+                for _, channel, message in reader.iter_messages(topics=[topic], end_time=start_ns):
+                    before = (channel, message)
+                if before is not None:
+                    channel, message = before
+                    writer.add_message(channel_ids[channel.id], max(0, start_ns - latched_lead_ns), message.data,
+                                       message.publish_time,
+                                       message.sequence)
+                    count += 1
             for _, channel, message in reader.iter_messages(topics=topics, start_time=start_ns,
                                                               end_time=stop_ns + 1, log_time_order=True):
                 writer.add_message(channel_ids[channel.id], message.log_time, message.data,
@@ -59,14 +74,16 @@ RUN_TOPICS = ["/joint_states", "/pelvis/odom", "/left_ankle_ft/wrench", "/right_
               "/motion_manager/state", "/ground_truth/right_hand/wrench", "/ground_truth/left_hand/wrench"]
 
 
-def trim_to_run(source: str | Path, output: str | Path, margin: float = 0.1) -> dict:
-    """Keep the recorded estimation run (its first tick - margin s to its result + margin s)."""
+def trim_to_run(source: str | Path, output: str | Path, before: float = 0.0, after: float = 1.0) -> dict:
+    """Keep the recorded estimation run, from `before` s ahead of its first tick (0: the cut starts
+    at the run's first tick, so an estimator fed by bag_player starts on the same tick) to `after` s
+    past its result, with the motion state it ran in (bag_player replays it first)."""
     from escher_core.bag.reader import BagReader
     with BagReader(source) as reader:
         results = [m for _, _, m in reader.messages(["/friction_estimator/result"])]
     if not results:
         raise BagError(f"bag {source}: no /friction_estimator/result: not a recorded estimation run")
     last = results[-1]
-    start = int(round((last.start_time - margin) * 1e9))
-    stop = int(round((last.start_time + last.elapsed + margin) * 1e9))
-    return trim_bag(source, output, RUN_TOPICS, start, stop)
+    start = int(round((last.start_time - before) * 1e9))
+    stop = int(round((last.start_time + last.elapsed + after) * 1e9))
+    return trim_bag(source, output, RUN_TOPICS, start, stop, latched=("/motion_manager/state",))

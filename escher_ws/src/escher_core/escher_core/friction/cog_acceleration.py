@@ -26,6 +26,7 @@ class CogAcceleration:
         self.imu_filter = RandomWalkKalman(imu_std, jerk_std, dt)
         self.kinematic_filter = LowPass(kinematic_cutoff_hz, dt)
         self.previous_vcom: np.ndarray | None = None
+        self.previous_t: float | None = None
         self.calibrating = False
         self.bias = np.zeros(3)
         self._bias_sum = np.zeros(3)
@@ -42,11 +43,15 @@ class CogAcceleration:
             self.imu_filter.x = None if self.imu_filter.x is None else self.imu_filter.x - self.bias
         return self.bias
 
-    def __call__(self, specific_force: np.ndarray, imu_rotation: np.ndarray, vcom: np.ndarray) -> np.ndarray:
+    def __call__(self, specific_force: np.ndarray, imu_rotation: np.ndarray, vcom: np.ndarray,
+                 t: float | None = None) -> np.ndarray:
+        """One tick at sim time t (s): the difference quotient uses the real tick spacing, so a
+        missed tick (a loaded subscriber) does not turn into an acceleration spike."""
         raw_imu = imu_rotation @ np.asarray(specific_force) + GRAVITY
         vcom = np.asarray(vcom, dtype=float)
-        raw = np.zeros(3) if self.previous_vcom is None else (vcom - self.previous_vcom) / self.dt
-        self.previous_vcom = vcom.copy()
+        dt = self.dt if t is None or self.previous_t is None or t <= self.previous_t else t - self.previous_t
+        raw = np.zeros(3) if self.previous_vcom is None else (vcom - self.previous_vcom) / dt
+        self.previous_vcom, self.previous_t = vcom.copy(), t
         if self.calibrating:
             self._bias_sum += raw_imu - raw
             self._bias_n += 1

@@ -53,7 +53,7 @@ class HandForceObserver:
             force = self.force_filter[side](tick.ft[side][0])
             feet.append(ground_force_on_foot(force, rotation, self.foot_mass[side]))
         imu_rotation = quaternion_to_matrix(tick.imu_orientation)
-        a_cog = self.cog(tick.specific_force, imu_rotation, m.vcom)
+        a_cog = self.cog(tick.specific_force, imu_rotation, m.vcom, tick.t)
         f_world = hand_force_world(m.mass, a_cog, feet)
         _, palm_rotation = m.frame_placement(self.palm_frame)
         return to_contact_frame(f_world, palm_rotation)

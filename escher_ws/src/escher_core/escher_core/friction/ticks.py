@@ -38,12 +38,15 @@ class SensorTick:
 class TickAssembler:
     """Collects messages by stamp; `add()` returns the ticks completed by that message, in order.
 
-    A tick is complete when all five sensor topics have a message with its stamp. Older
-    incomplete ticks are dropped when a newer one completes (counted in `dropped`).
+    A tick is complete when all five sensor topics have a message with its stamp. Messages of
+    different topics may arrive out of order (separate DDS writers, an executor working off a
+    backlog): complete ticks wait for older incomplete ones, which are given up (counted in
+    `dropped`) only once a tick more than `horizon_ns` newer has arrived.
     """
 
-    def __init__(self, joint_names: list[str]):
+    def __init__(self, joint_names: list[str], horizon_ns: int = 500_000_000):
         self.joint_names = list(joint_names)
+        self.horizon_ns = int(horizon_ns)
         self.partial: dict[int, dict[str, object]] = {}
         self.dropped = 0
         self.last_stamp = -1
@@ -55,16 +58,21 @@ class TickAssembler:
         stamp = messages.stamp_nanoseconds(msg)
         if stamp <= self.last_stamp:
             return []
-        parts = self.partial.setdefault(stamp, {})
-        parts[role] = msg
-        if len(parts) < len(SENSOR_TOPICS):
-            return []
-        for older in [s for s in self.partial if s < stamp]:
-            del self.partial[older]
-            self.dropped += 1
-        del self.partial[stamp]
-        self.last_stamp = stamp
-        return [self.build(stamp, parts)]
+        self.partial.setdefault(stamp, {})[role] = msg
+        ticks = []
+        newest = max(self.partial)
+        while self.partial:
+            oldest = min(self.partial)
+            parts = self.partial[oldest]
+            if len(parts) == len(SENSOR_TOPICS):
+                ticks.append(self.build(oldest, parts))
+            elif newest - oldest > self.horizon_ns:
+                self.dropped += 1
+            else:
+                break
+            del self.partial[oldest]
+            self.last_stamp = oldest
+        return ticks
 
     def build(self, stamp: int, parts: dict[str, object]) -> SensorTick:
         q, v, _ = messages.robot_configuration(parts["odom"], parts["joints"], self.joint_names)
