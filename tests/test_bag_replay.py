@@ -36,7 +36,7 @@ def test_replay_into_a_live_estimator_reproduces_the_recorded_estimate():
         assert client.wait_for_service(timeout_sec=60), estimator.output()
         states = []
         probe.node.create_subscription(MotionState, "/motion_manager/state", states.append, LATCHED)
-        player_params = {"bag": str(SAMPLE), "rate": 0.5, "topics": REPLAYED, "delay": 1.0}
+        player_params = {"bag": str(SAMPLE), "rate": 0.25, "topics": REPLAYED, "delay": 1.0}
         with NodeProcess("escher_bringup.bag_player", DOMAIN, player_params) as player:
             assert probe.spin_until(lambda: bool(states), 60), player.output()
             response = None
