@@ -11,6 +11,7 @@ from escher_core.friction.hand_force import (PALM_FRAMES, SENSOR_FRAMES, ground_
                                              hand_force_world, mass_below_joint, to_contact_frame)
 from escher_core.friction.ticks import SensorTick
 from escher_core.model.robot_model import RobotModel
+from escher_core.rotations import quat_to_matrix
 
 
 @dataclass(frozen=True)
@@ -52,18 +53,10 @@ class HandForceObserver:
             _, rotation = m.frame_placement(frame)
             force = self.force_filter[side](tick.ft[side][0])
             feet.append(ground_force_on_foot(force, rotation, self.foot_mass[side]))
-        imu_rotation = quaternion_to_matrix(tick.imu_orientation)
+        q = np.asarray(tick.imu_orientation, dtype=float)
+        imu_rotation = quat_to_matrix(q / np.linalg.norm(q))
         a_cog = self.cog(tick.specific_force, imu_rotation, m.vcom, tick.t)
         f_world = hand_force_world(m.mass, a_cog, feet)
         _, palm_rotation = m.frame_placement(self.palm_frame)
         return to_contact_frame(f_world, palm_rotation)
 
-
-def quaternion_to_matrix(xyzw: np.ndarray) -> np.ndarray:
-    """Rotation matrix of a unit quaternion (x, y, z, w)."""
-    x, y, z, w = np.asarray(xyzw, dtype=float) / np.linalg.norm(xyzw)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])

@@ -30,22 +30,14 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
+from escher_core.rotations import quat_to_matrix  # noqa: F401  (re-exported for the sim)
+
 GRAVITY = np.array([0.0, 0.0, -9.81])  # m/s^2, world
 
 
 def cross(a, b) -> np.ndarray:
     """a x b for two 3-vectors (np.cross costs ~50 us a call; this ~2 us)."""
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-
-
-def quat_to_matrix(q_xyzw) -> np.ndarray:
-    """Rotation matrix of a unit quaternion (x, y, z, w)."""
-    x, y, z, w = q_xyzw
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
 
 
 class AnkleForceTorque:
