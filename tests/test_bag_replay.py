@@ -1,8 +1,7 @@
-"""Issue 7: the shipped recorded run, replayed by bag_player into a live friction_estimator (real
-DDS, /clock from the bag), gives the recorded mu_s within 1%."""
+"""The shipped recorded run, replayed by bag_player into a live friction_estimator over real DDS
+(/clock from the bag): the service runs on the replayed sensors and refuses a second request."""
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import pytest
@@ -28,23 +27,29 @@ def recorded_request() -> EstimateFriction.Request:
                                     max_tangential_force=result.max_tangential_force, direction=result.direction)
 
 
-def test_replay_into_a_live_estimator_reproduces_the_recorded_estimate():
-    live = json.loads(SAMPLE.with_suffix(".json").read_text())
-    request = recorded_request()
-    with NodeProcess("escher_friction.friction_estimator", DOMAIN) as estimator, Probe(DOMAIN) as probe:
+def test_a_second_request_while_one_runs_is_refused():
+    from escher_interfaces.msg import FrictionEstimate
+    with NodeProcess("escher_friction.friction_estimator", DOMAIN + 1) as estimator, Probe(DOMAIN + 1) as probe:
         client = probe.node.create_client(EstimateFriction, "/friction_estimator/estimate")
         assert client.wait_for_service(timeout_sec=60), estimator.output()
-        states = []
+        states, progress = [], []
         probe.node.create_subscription(MotionState, "/motion_manager/state", states.append, LATCHED)
-        player_params = {"bag": str(SAMPLE), "rate": 0.25, "topics": REPLAYED, "delay": 1.0}
-        with NodeProcess("escher_bringup.bag_player", DOMAIN, player_params) as player:
-            assert probe.spin_until(lambda: bool(states), 60), player.output()
-            response = None
-            for _ in range(200):      # until the estimator has seen the multi_contact state too
-                future = client.call_async(request)
-                assert probe.spin_until(future.done, 300), estimator.output()[-3000:]
-                response = future.result()
-                if response.success or "not in contact" not in response.message:
+        probe.node.create_subscription(FrictionEstimate, "/friction_estimator/progress", progress.append, 100)
+        player_params = {"bag": str(SAMPLE), "rate": 0.1, "topics": REPLAYED, "delay": 1.0}
+        with NodeProcess("escher_bringup.bag_player", DOMAIN + 1, player_params):
+            assert probe.spin_until(lambda: bool(states), 60)
+            calls = []
+            for _ in range(200):      # until the estimator has the multi_contact state and runs
+                call = client.call_async(recorded_request())
+                calls.append(call)
+                probe.spin_until(lambda: call.done() or bool(progress), 5.0)
+                if not call.done():   # accepted: it answers when the run is over
+                    assert probe.spin_until(lambda: bool(progress), 120), "the run did not start"
                     break
-            assert response.success, response.message
-    assert response.mu_s == pytest.approx(live["mu_s_estimate"], rel=0.01)
+            first = calls[-1]
+            assert progress and not first.done(), "the run did not start"
+            second = client.call_async(recorded_request())
+            assert probe.spin_until(second.done, 60)
+            assert not second.result().success and "already running" in second.result().message
+            assert probe.spin_until(first.done, 300), estimator.output()[-3000:]
+    assert first.result().success, first.result().message

@@ -3,9 +3,8 @@
 Owns time. Each tick it publishes /clock and the sensors stamped with the tick's sim time, then
 (lockstep, the default) waits for the effort command answering that stamp before it steps the
 physics, so a run is deterministic and as fast as the machine allows (tools/bench_lockstep.py
-measures it; the wait blocks on the command subscription, the messages are built once and refilled). Until a controller has
-sent a valid command, or while joint hold is forced, the robot is held by joint PD to the
-nominal stance (stand-prep) and the loop does not wait. A controller that falls silent for
+measures it). Until a controller has sent a valid command, or while joint hold is forced, the
+robot is held by joint PD to the nominal stance (stand-prep) and the loop does not wait. A controller that falls silent for
 `command_timeout` s (wall time) is dropped with a warning and the robot goes back to joint hold.
 
 Topics (published): /clock, /joint_states, /left_ankle_ft/wrench, /right_ankle_ft/wrench,
@@ -13,6 +12,10 @@ Topics (published): /clock, /joint_states, /left_ankle_ft/wrench, /right_ankle_f
 .../sliding, /ground_truth/com (for tests and plots only).
 Subscribed: /comms_manager/effort_commands (sensor_msgs/JointState: name + effort).
 Services: ~/apply_wrench (escher_interfaces/ApplyWrench), ~/set_joint_hold (std_srvs/SetBool).
+
+Speed (the lockstep loop is serial with the controller): the wait for a command blocks on an rcl
+wait set of the command subscription, the executor is spun only when a service request waits,
+messages are built once and refilled, and a topic nobody subscribes to is not written.
 """
 from __future__ import annotations
 
@@ -349,7 +352,7 @@ class CommsManager(Node):
                 self.get_logger().warn(
                     f"no effort command for {timeout:.2f} s: controller dropped, robot back in joint hold")
                 return None
-            self.command_waiter.wait(min(timeout, 0.01))   # short slices: rclpy.ok() stays watched
+            self.command_waiter.wait(min(max(timeout, 0.0), 0.01))   # short slices: rclpy.ok() stays watched
         return None
 
     def run(self, executor: SingleThreadedExecutor) -> None:
@@ -359,9 +362,9 @@ class CommsManager(Node):
         while rclpy.ok() and (duration <= 0 or self.world.time - sim_start < duration - 1e-9):
             stamp_ns = int(round(self.world.time * 1e9))
             self.publish_sensors()
-            if self.tick % self.spin_every == 0 and (self.service_waiter.wait(0.0)
-                                                     or self.tick % self.full_spin_every == 0):
-                executor.spin_once(timeout_sec=0.0)   # services, parameters
+            if ((self.tick % self.spin_every == 0 and self.service_waiter.wait(0.0))
+                    or self.tick % self.full_spin_every == 0):
+                executor.spin_once(timeout_sec=0.0)   # services, parameters, QoS events
             self.poll_commands()
             self.tick += 1
             efforts = None
@@ -397,6 +400,9 @@ def main(argv: list[str] | None = None) -> int:
         node.run(executor)
     except KeyboardInterrupt:
         pass
+    except _rclpy.RCLError:
+        if rclpy.ok():   # else a signal shut the context down in the middle of a tick: a clean exit
+            raise
     finally:
         node.command_waiter.destroy()
         node.service_waiter.destroy()
