@@ -8,7 +8,7 @@ sensors and the CoG acceleration (escher_core.friction), publishes /friction_est
 brings F_T back to 0, writes mu_s into the controller's `friction.<hand>_hand` parameter and
 publishes the result latched on /friction_estimator/result.
 
-It subscribes to sensor topics only: never to /ground_truth.
+It subscribes to sensor topics only, never to the simulator's truth topics (a test checks).
 """
 from __future__ import annotations
 
