@@ -26,7 +26,8 @@ $(VENV)/.deps: pyproject.toml $(VENV)/.tools
 	@touch $@
 
 $(VENV)/.interfaces: $(VENV)/.deps $(INTERFACES) tools/build_interfaces.py
-	$(PY) tools/build_interfaces.py > build/interfaces.log 2>&1 || (mkdir -p build; cat build/interfaces.log; exit 1)
+	@mkdir -p build
+	$(PY) tools/build_interfaces.py > build/interfaces.log 2>&1 || (cat build/interfaces.log; exit 1)
 	@touch $@
 
 $(VENV)/.ament: $(VENV)/.interfaces $(PACKAGE_FILES) tools/install_ament_index.py
