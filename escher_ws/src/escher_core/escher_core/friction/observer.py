@@ -47,7 +47,7 @@ class HandForceObserver:
 
     def __call__(self, tick: SensorTick) -> np.ndarray:
         m = self.model
-        m.update(tick.q, tick.v)
+        m.update_kinematics(tick.q, tick.v)   # eq. 5.3 needs no dynamics terms
         feet = []
         for side, frame in SENSOR_FRAMES.items():
             _, rotation = m.frame_placement(frame)

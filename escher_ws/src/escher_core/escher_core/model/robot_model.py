@@ -238,6 +238,18 @@ class RobotModel:
             self.contact_vel[name] = np.concatenate([vel.linear, vel.angular])
         self._updated = True
 
+    def update_kinematics(self, q: np.ndarray, v: np.ndarray) -> None:
+        """Only the CoM, its velocity and the frame placements at (q, v): what an observer such as
+        the eq. 5.3 hand-force estimate reads (no M, h, A or Jacobians). Then com, vcom and
+        frame_placement() are valid; the dynamics quantities keep their last update() values."""
+        q, v = self.check_state(q, v)
+        self.q, self.v = q, v
+        qp, vp = (q, v) if self._identity_order else (q[self._q_from_user], v[self._v_from_user])
+        pin.centerOfMass(self.model, self.data, qp, vp)    # forward kinematics + com, vcom
+        pin.updateFramePlacements(self.model, self.data)
+        self.com = self.data.com[0].copy()
+        self.vcom = self.data.vcom[0].copy()
+
     # ---------------------------------------------------------------- queries after update()
     @property
     def base_rotation(self) -> np.ndarray:
