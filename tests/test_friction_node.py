@@ -47,6 +47,9 @@ def request(**fields):
     ({"hand": "third"}, "unknown hand"),
     ({"direction": "up"}, "direction"),
     ({"hold_time": math.nan}, "hold_time"),
+    ({"start_time": math.nan}, "start_time"),
+    ({"start_time": -1.0}, "start_time"),
+    ({"start_time": 1e-3}, "in the past"),   # the sim is seconds in: that tick is gone
     ({}, "not in contact"),     # valid values, but the motion manager is not in multi_contact
 ])
 def test_bad_request_is_refused_with_the_reason(graph, fields, reason):
@@ -74,3 +77,15 @@ def test_estimator_never_subscribes_to_ground_truth(graph):
     topics = [name for name, _ in probe.node.get_subscriber_names_and_types_by_node("friction_estimator", "/")]
     assert "/left_ankle_ft/wrench" in topics and "/pelvis_imu/imu" in topics
     assert not [t for t in topics if t.startswith("/ground_truth")]
+
+
+def test_a_run_scheduled_out_of_contact_ends_at_its_start_tick_untouched(graph):
+    """(Last in the module: it publishes an aborted result.) A request for a later start tick is accepted at once and checks the contact when that
+    tick comes: out of multi_contact it aborts there, saying so, and changes nothing."""
+    probe, estimator, joints, _ = graph
+    now = joints[-1].header.stamp.sec + joints[-1].header.stamp.nanosec * 1e-9
+    res = probe.call(EstimateFriction, "/friction_estimator/estimate", request(start_time=now + 1.0), timeout=60.0)
+    assert not res.success
+    assert "at the start tick" in res.message and "not in contact" in res.message, res.message
+    assert "friction was not touched" in res.message
+    assert estimator.alive()

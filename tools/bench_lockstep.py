@@ -22,7 +22,8 @@ import time
 
 import numpy as np
 import rclpy
-from escher_comms.comms_manager import ReadyWaiter, float_array, take
+from escher_comms.comms_manager import float_array
+from escher_ros.intake import ReadyWaiter, take
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState

@@ -11,10 +11,17 @@ Parameters
 - start_paused (bool, default false): wait for ~/resume (std_srvs/Trigger) before the first
   message; ~/pause (Trigger) pauses again.
 - delay (float, s, default 0.5): wall time to wait after start-up (discovery) before playing.
+- wait_for_subscribers (bool, default false): before the first message, also wait until every
+  played topic has a matched subscriber (DDS discovery is asynchronous: a node that must see the
+  replay from its first message, such as a friction_estimator scheduled on a recorded start
+  tick, would otherwise miss what is published before it matched).
 - publish_clock (bool, default true; a recorded /clock is then not replayed), clock_period (float, s of wall time, default 0.01): /clock is
   published before every message whose log time is newer, and every clock_period while waiting.
 - exit_when_done (bool, default true): exit 0 after the last message (when not looping).
-- qos_depth (int, default 1000): keep-last depth of the replayed volatile topics.
+- qos_depth (int, default 10000): keep-last depth of the replayed volatile topics (10 s at 1 kHz:
+  a reliable subscriber that falls behind a fast replay loses nothing while its backlog is shorter).
+- ack_timeout (float, s of wall time, default 30.0): at the end, how long to wait for reliable
+  subscribers to take every message before the publishers go away.
 
 Messages are published as recorded (raw CDR, no re-encoding). Each topic is offered with the QoS
 from its recorded offered_qos_profiles (escher_core.bag.replay_qos): transient-local topics are
@@ -54,7 +61,9 @@ class BagPlayer(Node):
         self.publish_clock = bool(p("publish_clock", True).value)
         self.clock_period = float(p("clock_period", 0.01).value)
         self.exit_when_done = bool(p("exit_when_done", True).value)
-        qos_depth = int(p("qos_depth", 1000).value)
+        self.wait_for_subscribers = bool(p("wait_for_subscribers", False).value)
+        qos_depth = int(p("qos_depth", 10000).value)
+        self.ack_timeout = float(p("ack_timeout", 30.0).value)
         self.stop = stop
         if not path:
             raise BagError("parameter bag is empty: give a rosbag2 directory or .mcap file")
@@ -62,6 +71,8 @@ class BagPlayer(Node):
             raise BagError(f"parameter rate must be > 0 (1.0 = recorded speed), got {self.rate}")
         if qos_depth < 1:
             raise BagError(f"parameter qos_depth must be >= 1, got {qos_depth}")
+        if not self.ack_timeout >= 0.0:
+            raise BagError(f"parameter ack_timeout must be >= 0 s, got {self.ack_timeout}")
         if self.clock_period <= 0.0:
             raise BagError(f"parameter clock_period must be > 0 s, got {self.clock_period}")
         self.reader = BagReader(path)
@@ -156,8 +167,23 @@ class BagPlayer(Node):
         if self.failed or (self.exit_when_done and not self.loop):
             self.stop.set()
 
+    def _wait_for_subscribers(self) -> bool:
+        """Until every played topic has a matched subscriber; False when stopped."""
+        last_report = time.monotonic()
+        while not self.stop.is_set():
+            unmatched = [t for t, pub in self.publishers_by_topic.items() if pub.get_subscription_count() == 0]
+            if not unmatched:
+                return True
+            if time.monotonic() - last_report > 5.0:
+                self.get_logger().info(f"waiting for subscribers of {', '.join(unmatched)}")
+                last_report = time.monotonic()
+            self.stop.wait(0.05)
+        return False
+
     def _play(self) -> None:
         if self.stop.wait(self.delay):
+            return
+        if self.wait_for_subscribers and not self._wait_for_subscribers():
             return
         while not self.stop.is_set():
             self.resume_event.wait()
@@ -201,9 +227,14 @@ def main(argv: list[str] | None = None) -> int:
         stop.set()
         node.resume_event.set()  # release a paused playback thread
         worker.join(timeout=2.0)
-        # let reliable subscribers take the last samples before the publishers go away
-        for pub in node.publishers_by_topic.values():
-            pub.wait_for_all_acked(Duration(seconds=1.0))
+        # let reliable subscribers take the last samples before the publishers go away: a
+        # subscriber working off a backlog (a replay faster than it can process) would lose it
+        deadline = time.monotonic() + node.ack_timeout
+        for topic, pub in node.publishers_by_topic.items():
+            left = max(0.0, deadline - time.monotonic())
+            if not pub.wait_for_all_acked(Duration(seconds=left)):
+                node.get_logger().warn(f"{topic}: a subscriber had not taken every message after "
+                                       f"{node.ack_timeout:.0f} s; unacknowledged messages are lost")
         node.reader.close()
         executor.remove_node(node)
         node.destroy_node()

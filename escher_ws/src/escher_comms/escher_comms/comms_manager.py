@@ -20,7 +20,6 @@ messages are built once and refilled, and a topic nobody subscribes to is not wr
 from __future__ import annotations
 
 import array
-import contextlib
 import dataclasses
 import math
 import sys
@@ -43,6 +42,7 @@ from std_srvs.srv import SetBool
 
 from escher_core.sim.scenario import Scenario, load_scenario
 from escher_core.sim.world import EscherWorld
+from escher_ros.intake import ReadyWaiter, take
 
 # reliable with 1 s of history at 1 kHz: a subscriber held up by machine load (the bag recorder)
 # gets the messages resent instead of losing them
@@ -78,43 +78,6 @@ def publish_if_heard(publisher, msg) -> None:
     receive it (a DDS write costs 10-40 us even then, measured in the lockstep loop)."""
     if publisher.get_subscription_count():
         publisher.publish(msg)
-
-
-class ReadyWaiter:
-    """An rcl wait set over fixed subscriptions and services: wait() returns as soon as one of them
-    has a message or request to take. Far cheaper than an executor spin_once (about 1 ms of Python
-    here: it rebuilds a wait set over every service, subscription and QoS event of the node) and,
-    unlike a sleep-poll, it wakes when the message arrives."""
-
-    def __init__(self, node: Node, subscriptions=(), services=()) -> None:
-        self.subscriptions, self.services = list(subscriptions), list(services)
-        with node.context.handle:
-            self.wait_set = _rclpy.WaitSet(len(self.subscriptions), 0, 0, 0, len(self.services), 0,
-                                           node.context.handle)
-
-    def wait(self, timeout: float) -> bool:
-        """Block up to `timeout` s (wall time); True if something is ready to take."""
-        with contextlib.ExitStack() as handles:
-            ws = self.wait_set
-            ws.clear_entities()
-            for sub in self.subscriptions:
-                handles.enter_context(sub.handle)
-                ws.add_subscription(sub.handle)
-            for srv in self.services:
-                handles.enter_context(srv.handle)
-                ws.add_service(srv.handle)
-            ws.wait(int(timeout * 1e9))
-            return bool(ws.get_ready_entities("subscription") or ws.get_ready_entities("service"))
-
-    def destroy(self) -> None:
-        self.wait_set.destroy_when_not_in_use()
-
-
-def take(subscription):
-    """The next queued message of `subscription`, or None (no executor involved)."""
-    with subscription.handle:
-        taken = subscription.handle.take_message(subscription.msg_type, False)
-    return None if taken is None else taken[0]
 
 
 def scenario_with_overrides(p: dict) -> Scenario:

@@ -35,16 +35,19 @@ from std_srvs.srv import SetBool
 
 from escher_core.friction.observer import ObserverConfig
 from escher_core.friction.run import EstimationRequest, EstimationRun, RunOutput
-from escher_core.friction.ticks import SENSOR_TOPICS, TickAssembler
+from escher_core.friction.ticks import TickAssembler
 from escher_core.model.robot_model import RobotModel
+from escher_ros.intake import IntakeThread, TakenByCaller
 
 SENSOR_TYPES = {"/joint_states": JointState, "/pelvis/odom": Odometry, "/left_ankle_ft/wrench": WrenchStamped,
                 "/right_ankle_ft/wrench": WrenchStamped, "/pelvis_imu/imu": Imu}
-SENSOR_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+SENSOR_QOS = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
+STATE_TOPIC = "/motion_manager/state"
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
-def fill_estimate(msg: FrictionEstimate, run: EstimationRun, out: RunOutput) -> FrictionEstimate:
+def fill_estimate(msg: FrictionEstimate, run: EstimationRun, out: RunOutput, ticks: int = 0,
+                  dropped: int = 0) -> FrictionEstimate:
     p, r = out.progress, run.request
     msg.hand, msg.f_t_desired, msg.f_n_desired = r.hand, p.f_t_desired, p.f_n_desired
     msg.f_t, msg.f_n, msg.mu, msg.mu_s = p.f_t, p.f_n, p.mu, p.mu_s
@@ -52,6 +55,7 @@ def fill_estimate(msg: FrictionEstimate, run: EstimationRun, out: RunOutput) -> 
     msg.slip_detected, msg.phase = p.slip_detected, p.phase
     msg.start_time, msg.step, msg.step_period = run.t0, r.step, r.step_period
     msg.hold_time, msg.max_tangential_force, msg.direction = r.hold_time, r.max_tangential_force, r.direction
+    msg.ticks, msg.dropped_ticks = ticks, dropped
     return msg
 
 
@@ -77,17 +81,25 @@ class FrictionEstimator(Node):
         self.lock = threading.Lock()
         self.run: EstimationRun | None = None
         self.finished = threading.Event()
+        self.started = threading.Event()     # the run has its start tick (t0)
+        self.busy = False                    # a request is being served (from acceptance to response)
         self.last_output: RunOutput | None = None
         self.abort_reason = ""
         self.motion_state: MotionState | None = None
         self.ticks_in_run = 0
+        self.dropped_at_start = 0
+        self.latest_tick_time = math.nan   # s, sim time of the newest complete sensor tick
 
-        sensors = MutuallyExclusiveCallbackGroup()
-        for topic, msg_type in SENSOR_TYPES.items():
-            self.create_subscription(msg_type, topic, lambda msg, t=topic: self.on_sensor(t, msg), SENSOR_QOS,
-                                     callback_group=sensors)
-        self.create_subscription(MotionState, "/motion_manager/state", self.on_motion_state, LATCHED,
-                                 callback_group=sensors)
+        # the sensor topics are taken on their own thread, not by the executor (escher_ros.intake):
+        # at 1 kHz the executor's per-callback cost lost messages; every tick counts here
+        # (and the motion state with them, so that a state and the sensors of the same instant are
+        # seen in the order they were sent)
+        direct = TakenByCaller()
+        subs = [self.create_subscription(msg_type, topic, _taken_by_intake, SENSOR_QOS, callback_group=direct)
+                for topic, msg_type in SENSOR_TYPES.items()]
+        subs.append(self.create_subscription(MotionState, STATE_TOPIC, _taken_by_intake, LATCHED,
+                                             callback_group=direct))
+        self.intake = IntakeThread(self, subs, self.on_message, self.on_intake_error, name="sensor_intake")
         self.pub_setpoint = self.create_publisher(HandWrenchSetpoint, "~/hand_wrench", 10)
         self.pub_progress = self.create_publisher(FrictionEstimate, "~/progress", 100)
         self.pub_result = self.create_publisher(FrictionEstimate, "~/result", LATCHED)
@@ -99,29 +111,62 @@ class FrictionEstimator(Node):
         self.controller_get = self.create_client(GetParameters, f"/{controller}/get_parameters",
                                                  callback_group=clients)
         self.create_service(EstimateFriction, "~/estimate", self.on_estimate, callback_group=ReentrantCallbackGroup())
+        self.intake.start()
 
-    # --- inputs ----------------------------------------------------------------------------
+    # --- inputs (on the intake thread) ------------------------------------------------------
+    def on_message(self, topic: str, msg) -> None:
+        if topic == STATE_TOPIC:
+            self.on_motion_state(msg)
+        else:
+            self.on_sensor(topic, msg)
+
     def on_motion_state(self, msg: MotionState) -> None:
-        self.motion_state = msg
         with self.lock:
-            if self.run is not None and not self.finished.is_set() and not self.hand_in_contact(self.run.request.hand):
+            self.motion_state = msg
+            if self.running() and self.run.t0 >= 0 and not self.hand_in_contact(self.run.request.hand):
                 self.abort_reason = f"contact lost: motion manager in '{msg.behavior}' ({msg.message})"
+
+    def running(self) -> bool:
+        """A request is accepted and not finished (it may wait for its start tick)."""
+        return self.run is not None and not self.finished.is_set()
 
     def hand_in_contact(self, hand: str) -> bool:
         s = self.motion_state
         return (s is not None and s.behavior == "multi_contact"
                 and any(c in (hand, f"{hand}_hand") for c in s.contacts))
 
+    def contact_problem(self, hand: str) -> str:
+        state = self.motion_state.behavior if self.motion_state else "unknown (no /motion_manager/state yet)"
+        return (f"the {hand} hand is not in contact: estimation needs the motion manager in "
+                f"multi_contact with that hand in contact, it is in '{state}'")
+
+    def on_intake_error(self, err: BaseException) -> None:
+        if rclpy.ok():  # else the context went down under the intake thread: shutting down anyway
+            self.get_logger().error(f"sensor intake stopped: {type(err).__name__}: {err}")
+        with self.lock:
+            self.abort_reason = self.abort_reason or f"sensor intake failed: {type(err).__name__}: {err}"
+            if self.running():
+                self.finished.set()
+
     def on_sensor(self, topic: str, msg) -> None:
         ticks = self.assembler.add(topic, msg)
         with self.lock:
-            if self.run is None or self.finished.is_set():
+            self.latest_tick_time = ticks[-1].t if ticks else self.latest_tick_time
+            if not self.running():
                 return
             for tick in ticks:
-                if self.run.t0 < 0:
-                    self.run = self.start_run(self.run.request, tick.t)
-                out = self.run.step(tick)
                 self.last_tick_wall = time.monotonic()
+                if self.run.t0 < 0:
+                    if tick.t < self.run.request.start_time - 1e-10:
+                        continue          # a requested start time not reached yet
+                    if not self.hand_in_contact(self.run.request.hand):
+                        self.abort_reason = f"at the start tick (t = {tick.t:.3f} s): {self.contact_problem(self.run.request.hand)}"
+                        self.finished.set()
+                        return
+                    self.run = self.start_run(self.run.request, tick.t)
+                    self.dropped_at_start = self.assembler.dropped
+                    self.started.set()
+                out = self.run.step(tick)
                 self.last_output = out
                 self.ticks_in_run += 1
                 if self.abort_reason:
@@ -129,10 +174,15 @@ class FrictionEstimator(Node):
                     return
                 self.publish_setpoint(out)
                 if self.ticks_in_run % self.progress_every == 0 or out.done:
-                    self.pub_progress.publish(fill_estimate(self.stamped(FrictionEstimate(), tick.stamp_ns), self.run, out))
+                    self.pub_progress.publish(fill_estimate(self.stamped(FrictionEstimate(), tick.stamp_ns),
+                                                            self.run, out, *self.tick_counts()))
                 if out.done:
                     self.finish(out, aborted=not (out.result and out.result.slip_detected))
                     return
+
+    def tick_counts(self) -> tuple[int, int]:
+        """(sensor ticks used, ticks dropped incomplete) since the run started."""
+        return self.ticks_in_run, self.assembler.dropped - self.dropped_at_start
 
     # --- the run ---------------------------------------------------------------------------
     def start_run(self, request: EstimationRequest, t0: float) -> EstimationRun:
@@ -165,13 +215,15 @@ class FrictionEstimator(Node):
             ramp_down_time=float(self.get_parameter("ramp_down_time").value))
         req = EstimationRequest.from_service(request, defaults)
         problem = req.validate()
-        if not problem and not self.hand_in_contact(req.hand):
-            state = self.motion_state.behavior if self.motion_state else "unknown (no /motion_manager/state yet)"
-            problem = (f"the {req.hand} hand is not in contact: estimation needs the motion manager in "
-                       f"multi_contact with that hand in contact, it is in '{state}'")
         with self.lock:
-            if not problem and self.run is not None and not self.finished.is_set():
+            # a run scheduled for a later tick (start_time) checks the contact when it starts
+            if not problem and req.start_time == 0 and not self.hand_in_contact(req.hand):
+                problem = self.contact_problem(req.hand)
+            if not problem and self.busy:
                 problem = "an estimation is already running; wait for its result"
+            if not problem and req.start_time > 0 and req.start_time < self.latest_tick_time - 1e-9:
+                problem = (f"start_time {req.start_time:.3f} s is in the past (the newest sensor tick is at "
+                           f"{self.latest_tick_time:.3f} s): give 0 (the next tick) or a later sim time")
             if problem:
                 response.success, response.message = False, problem
                 self.get_logger().warn(f"estimate rejected: {problem}")
@@ -179,23 +231,42 @@ class FrictionEstimator(Node):
             self.progress_every = max(1, int(round(1.0 / (float(self.get_parameter("dt").value)
                                                            * float(self.get_parameter("progress_rate").value)))))
             self.abort_reason, self.ticks_in_run, self.last_output = "", 0, None
+            self.dropped_at_start = self.assembler.dropped
             self.finished.clear()
-            self.run = _PendingRun(req)   # the first complete sensor tick starts it (t0)
+            self.started.clear()
+            self.last_tick_wall = time.monotonic()
+            self.run = _PendingRun(req)   # the first complete sensor tick (at or after start_time) starts it
+            self.busy = True              # until the response is sent
         self.get_logger().info(f"estimating friction at the {req.hand} hand: F_N,d {req.normal_force} N, "
-                               f"k {req.step} N per {req.step_period} s")
-        self.call_quietly(self.safeguard, SetBool.Request(data=True))
-        previous_mu = self.get_controller_friction(req.hand)
-        self.set_controller_friction(req.hand, float(self.get_parameter("probe_friction").value))
+                               f"k {req.step} N per {req.step_period} s"
+                               + (f", from t = {req.start_time:.3f} s" if req.start_time > 0 else ""))
+        try:
+            previous_mu = None
+            if self.wait_while_running(self.started):   # in the calibration phase: F_T,d is still 0
+                self.call_quietly(self.safeguard, SetBool.Request(data=True))
+                previous_mu = self.get_controller_friction(req.hand)
+                self.set_controller_friction(req.hand, float(self.get_parameter("probe_friction").value))
+                self.wait_while_running(self.finished)
+                self.call_quietly(self.safeguard, SetBool.Request(data=False))
+            return self.respond(response, previous_mu)
+        finally:
+            with self.lock:
+                self.busy = False
+
+    def wait_while_running(self, event: threading.Event) -> bool:
+        """Wait for `event` (the start or the end of the run); False if the run finished first.
+        Aborts the run when no sensor tick has come for `sensor_timeout` s of wall time."""
         silence = float(self.get_parameter("sensor_timeout").value)
-        self.last_tick_wall = time.monotonic()
-        while not self.finished.wait(0.1):
+        while not event.wait(0.1):
+            if self.finished.is_set():
+                return False
             if time.monotonic() - self.last_tick_wall > silence or not rclpy.ok():
                 with self.lock:
                     self.abort_reason = self.abort_reason or (
                         f"no sensor data for {silence:.0f} s: the simulation (or replay) stopped")
                     self.finished.set()
-        self.call_quietly(self.safeguard, SetBool.Request(data=False))
-        return self.respond(response, previous_mu)
+                return False
+        return True
 
     def respond(self, response, previous_mu: float | None):
         out, run = self.last_output, self.run
@@ -204,7 +275,7 @@ class FrictionEstimator(Node):
               and math.isfinite(result.mu_s))
         msg = FrictionEstimate(state=FrictionEstimate.SUCCEEDED if ok else FrictionEstimate.ABORTED)
         if out is not None and isinstance(run, EstimationRun):
-            fill_estimate(msg, run, out)
+            fill_estimate(msg, run, out, *self.tick_counts())
             msg.header.stamp = self.get_clock().now().to_msg()
         if ok:
             response.success, response.mu_s = True, float(result.mu_s)
@@ -215,15 +286,23 @@ class FrictionEstimator(Node):
                                 f"{result.f_n_at_max:.3f} N); {widened}")
         else:
             why = self.abort_reason or (f"Algorithm 1 ended without slip ({result.reason})" if result else "no result")
-            restored = (self.set_controller_friction(run.request.hand, previous_mu) if previous_mu is not None
-                        else "the controller's previous friction is unknown")
-            response.success, response.message = False, f"aborted: {why}; {restored} (unchanged)"
+            if not self.started.is_set():
+                restored = "the controller's friction was not touched"
+            elif previous_mu is not None:
+                restored = self.set_controller_friction(run.request.hand, previous_mu) + " (unchanged)"
+            else:
+                restored = "the controller's previous friction is unknown (unchanged)"
+            response.success, response.message = False, f"aborted: {why}; {restored}"
             response.mu_s = float(result.mu_s) if result is not None else math.nan
             response.duration = float(result.duration) if result is not None else 0.0
         msg.message, msg.mu_s = response.message, response.mu_s
         msg.phase = "done" if ok else "aborted"
         self.pub_result.publish(msg)
-        self.get_logger().info(f"estimate: {response.message}")
+        used, dropped = self.tick_counts()
+        self.get_logger().info(f"estimate: {response.message} ({used} sensor ticks, {dropped} dropped incomplete)")
+        if dropped:
+            self.get_logger().warn(f"{dropped} sensor ticks were incomplete (a message missing) and were "
+                                   "skipped: the estimate may differ from an offline re-run of a recording")
         return response
 
     def get_controller_friction(self, hand: str) -> float | None:
@@ -258,6 +337,10 @@ class FrictionEstimator(Node):
         return future.result()
 
 
+def _taken_by_intake(_msg) -> None:
+    """The sensor subscriptions' callback, never called: IntakeThread takes their messages."""
+
+
 class _PendingRun:
     """A request accepted but not started: t0 < 0 until the first sensor tick."""
 
@@ -277,6 +360,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         pass
     finally:
+        node.intake.stop()
         node.destroy_node()
         rclpy.try_shutdown()
     return 0

@@ -19,6 +19,8 @@ float64 elapsed        # time since the start, s
 bool slip_detected
 string phase           # "estimating", "ramp_down", "done", "aborted"
 string message
+uint32 ticks           # sensor ticks the run has used so far
+uint32 dropped_ticks   # sensor ticks given up incomplete (a sensor message missing) since the start
 # the request, so that a recorded run can be re-estimated offline (escher bag estimate)
 float64 start_time     # s, sim time of the run's first sensor tick
 float64 step           # k, N

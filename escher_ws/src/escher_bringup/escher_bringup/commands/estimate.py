@@ -21,6 +21,9 @@ def add_estimate_arguments(p: argparse.ArgumentParser) -> None:
                    help="N (default 30)")
     p.add_argument("--direction", choices=("x", "-x", "y", "-y"), default="y",
                    help="tangential axis of the palm frame (default y, thesis 5.4.1)")
+    p.add_argument("--start-time", type=finite_nonnegative("--start-time"), default=0.0,
+                   help="s of sim time to start at (default 0: the next sensor tick); on a replay, the "
+                        "recorded run's start_time (escher bag estimate --json prints it)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -28,7 +31,8 @@ def estimate_request(args: argparse.Namespace):
     from escher_interfaces.srv import EstimateFriction
     return EstimateFriction.Request(hand=args.hand, normal_force=args.normal_force, step=args.step,
                                     step_period=args.period, hold_time=args.hold_time,
-                                    max_tangential_force=args.max_tangential_force, direction=args.direction)
+                                    max_tangential_force=args.max_tangential_force, direction=args.direction,
+                                    start_time=args.start_time)
 
 
 def print_progress(msg) -> None:

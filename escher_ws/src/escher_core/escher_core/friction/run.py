@@ -39,6 +39,7 @@ class EstimationRequest:
     back_off: bool = True               # hold the max's setpoint while hold_time confirms it (safer)
     average_window: float = 0.25        # s: Algorithm 1 reads the mean force over this window
     calibration_time: float = 1.0       # s at F_T,d = 0 first, to estimate the IMU bias
+    start_time: float = 0.0             # s of sim time: 0 = the next tick, else the first tick at or after it
 
     @classmethod
     def from_service(cls, request, defaults: "EstimationRequest") -> "EstimationRequest":
@@ -52,7 +53,8 @@ class EstimationRequest:
                                          else defaults.max_tangential_force),
                    direction=request.direction or defaults.direction, timeout=defaults.timeout,
                    ramp_down_time=defaults.ramp_down_time, back_off=defaults.back_off,
-                   average_window=defaults.average_window, calibration_time=defaults.calibration_time)
+                   average_window=defaults.average_window, calibration_time=defaults.calibration_time,
+                   start_time=request.start_time)
 
     def validate(self) -> str:
         """'' when the request is acceptable, else what is wrong and what is accepted."""
@@ -72,6 +74,9 @@ class EstimationRequest:
             return f"hold_time = {self.hold_time} is not accepted: it must be finite and >= 0 s"
         if self.step > self.max_tangential_force:
             return f"step {self.step} N exceeds max_tangential_force {self.max_tangential_force} N"
+        if not math.isfinite(self.start_time) or self.start_time < 0:
+            return (f"start_time = {self.start_time} s is not accepted: 0 (the next sensor tick) or the "
+                    "sim time of the tick to start at (> 0)")
         if self.direction not in DIRECTIONS:
             return f"unknown direction '{self.direction}' (accepted: {', '.join(DIRECTIONS)})"
         return ""

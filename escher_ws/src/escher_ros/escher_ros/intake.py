@@ -1,0 +1,112 @@
+"""Message intake without an executor: an rcl wait set and `take()`.
+
+An rclpy executor costs tens to hundreds of microseconds of Python per callback (it rebuilds a
+wait set over every entity of the node each time), too much for five sensor topics at 1 kHz. A
+node that must see every sensor message therefore puts those subscriptions in a `TakenByCaller`
+group, which the executor never waits on or runs, and takes them itself: `ReadyWaiter.wait()`
+blocks until one has a message, `take()` returns it. `IntakeThread` does both on its own thread.
+"""
+from __future__ import annotations
+
+import contextlib
+import threading
+from collections.abc import Callable, Sequence
+
+from rclpy.callback_groups import CallbackGroup
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.node import Node
+
+
+class TakenByCaller(CallbackGroup):
+    """A callback group whose entities the executor leaves alone (never in its wait set, never
+    run): their owner takes their messages with `take()`. Their callbacks are never called."""
+
+    def can_execute(self, entity) -> bool:
+        return False
+
+    def beginning_execution(self, entity) -> bool:
+        return False
+
+    def ending_execution(self, entity) -> None:
+        pass
+
+
+class ReadyWaiter:
+    """An rcl wait set over fixed subscriptions and services: wait() returns as soon as one of them
+    has a message or request to take. Far cheaper than an executor spin_once (about 1 ms of Python
+    in the comms manager: it rebuilds a wait set over every service, subscription and QoS event of
+    the node) and, unlike a sleep-poll, it wakes when the message arrives."""
+
+    def __init__(self, node: Node, subscriptions=(), services=()) -> None:
+        self.subscriptions, self.services = list(subscriptions), list(services)
+        with node.context.handle:
+            self.wait_set = _rclpy.WaitSet(len(self.subscriptions), 0, 0, 0, len(self.services), 0,
+                                           node.context.handle)
+
+    def wait(self, timeout: float) -> bool:
+        """Block up to `timeout` s (wall time); True if something is ready to take."""
+        with contextlib.ExitStack() as handles:
+            ws = self.wait_set
+            ws.clear_entities()
+            for sub in self.subscriptions:
+                handles.enter_context(sub.handle)
+                ws.add_subscription(sub.handle)
+            for srv in self.services:
+                handles.enter_context(srv.handle)
+                ws.add_service(srv.handle)
+            ws.wait(int(timeout * 1e9))
+            return bool(ws.get_ready_entities("subscription") or ws.get_ready_entities("service"))
+
+    def destroy(self) -> None:
+        self.wait_set.destroy_when_not_in_use()
+
+
+def take(subscription):
+    """The next queued message of `subscription`, or None (no executor involved)."""
+    with subscription.handle:
+        taken = subscription.handle.take_message(subscription.msg_type, False)
+    return None if taken is None else taken[0]
+
+
+class IntakeThread:
+    """Takes every message of `subscriptions` on its own thread and calls `handle(topic, msg)`.
+
+    The topics are taken in turn, one message each per round, so that messages of the same
+    instant from different topics reach `handle` close together even when a backlog has built up.
+    An exception in `handle` is reported through `on_error(exc)` and stops the thread.
+    """
+
+    def __init__(self, node: Node, subscriptions: Sequence, handle: Callable[[str, object], None],
+                 on_error: Callable[[BaseException], None], name: str = "intake") -> None:
+        self.subscriptions = list(subscriptions)
+        self.handle, self.on_error = handle, on_error
+        self.waiter = ReadyWaiter(node, subscriptions=self.subscriptions)
+        self.stopping = threading.Event()
+        self.thread = threading.Thread(target=self._run, name=name, daemon=True)
+        self.taken = 0
+
+    def start(self) -> None:
+        self.thread.start()
+
+    def stop(self, timeout: float = 2.0) -> None:
+        self.stopping.set()
+        self.thread.join(timeout)
+        if not self.thread.is_alive():
+            self.waiter.destroy()
+
+    def _run(self) -> None:
+        try:
+            while not self.stopping.is_set():
+                if not self.waiter.wait(0.1):
+                    continue
+                pending = list(self.subscriptions)
+                while pending and not self.stopping.is_set():
+                    for sub in list(pending):
+                        msg = take(sub)
+                        if msg is None:
+                            pending.remove(sub)
+                            continue
+                        self.taken += 1
+                        self.handle(sub.topic_name, msg)
+        except BaseException as err:  # noqa: BLE001 - the owner decides (log, abort the run)
+            self.on_error(err)
