@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
+import pybullet as p
 
 from escher_core.control import MomentumController
 from escher_core.control.sim_loop import ClosedLoop
-from escher_core.sim.posture import HAND_ON_BOX
 from escher_core.sim.world import EscherWorld
+
+SOLE_HALF_LENGTH = 0.11     # m, sole collision box half length (robot_description/escher.urdf)
 
 
 def _standing_loop():
@@ -18,20 +20,28 @@ def _standing_loop():
     return loop
 
 
-def _box_loop():
-    """Right palm on the box top (scenario_box, HAND_ON_BOX), controller in charge, hand loaded."""
-    world = EscherWorld("box", physics_rate=1000.0)
-    world.reset("hand_on_box")
+def _hand_loop(scenario, posture, hand_max_force=None):
+    """Right palm on the support of `scenario` in `posture` (a name in POSTURES), controller in
+    charge, hand contact loaded."""
+    world = EscherWorld(scenario, physics_rate=1000.0)
+    world.reset(posture)
     ctrl = MomentumController()
-    ctrl.set_posture_reference("hand_on_box")
-    loop = ClosedLoop(world, ctrl, hold_target=HAND_ON_BOX)
+    ctrl.set_posture_reference(posture)
+    if hand_max_force is not None:
+        ctrl.set_parameter("limits.hand_max_force", hand_max_force)
+    loop = ClosedLoop(world, ctrl, hold_target=posture)
     loop.hold(0.3)
-    assert world.ground_truth().palms["right"].in_contact, "palm is not on the box after the hold"
+    assert world.ground_truth().palms["right"].in_contact, f"palm is not on the {scenario} support after the hold"
     loop.handover()
     loop.run(0.2)
     # smooth loading of the hand contact over 1 s (motion manager's contact weight ramp)
     loop.run(1.0, before_tick=lambda k: ctrl.set_contact_weights({"right_hand": (k + 1) / 1000.0}))
     return loop
+
+
+def _box_loop():
+    """Right palm on the box top (scenario_box, HAND_ON_BOX), controller in charge, hand loaded."""
+    return _hand_loop("box", "hand_on_box")
 
 
 def _pelvis_height(loop):
@@ -103,13 +113,15 @@ def test_hand_wrench_tracking_and_friction_limit_on_box():
 
 
 def test_com_moves_forward_with_the_hand_carrying_load():
-    """Thesis 4.4: with the hand on the box the CoM is moved forward.  0.15 m puts the CoM beyond
-    the toes (x = 0.14 m), so the hand must carry part of the weight.  (The thesis' 0.3 m is not
-    statically possible here: it would need ~450 N on the palm, above the 150 N hand limit and
-    the 40 N m elbow.)"""
+    """Thesis 4.4 in the box scene, default limits (hand_max_force 150 N): the CoM moves 0.15 m
+    forward, beyond the toes (x = 0.14 m), so the hand must carry part of the weight.  The thesis'
+    0.3 m is not possible in this scene: with the CoM height held the shoulder runs into the palm
+    (1.2 m box top) and beyond ~0.2 m the elbow would have to fold past its -2.4 rad limit, and the
+    moment about the toes would need ~495 N on the palm (tools/com_shift_feasibility.py); the table
+    scene test below does the full 0.3 m."""
     loop = _box_loop()
     ctrl, world = loop.ctrl, loop.world
-    toe_x = max(world.frame_pose(f"{s}_sole")[0][0] for s in "lr") + 0.11
+    toe_x = max(world.frame_pose(f"{s}_sole")[0][0] for s in "lr") + SOLE_HALF_LENGTH
     c0 = loop.com()
     target = ctrl.com_reference + np.array([0.15, 0.0, 0.0])
     ctrl.set_com_target(target, world.time, duration=3.0)
@@ -120,5 +132,64 @@ def test_com_moves_forward_with_the_hand_carrying_load():
     assert c[0] > toe_x, "CoM is not beyond the toes"
     assert fn > 50.0, f"hand carries only {fn:.1f} N"
     assert _pelvis_height(loop) > 0.9
+    assert loop.fallbacks == 0
+    assert loop.max_violation <= ctrl.config.qp.max_violation
+
+
+# The table scene (config/scenario_table.yaml, HAND_ON_TABLE; numbers from
+# tools/com_shift_feasibility.py):
+COM_SHIFT_X = 0.30          # m, thesis 4.4: "the CoM position is moved 0.3 m forward"
+# m, commanded CoM rise during the shift: the shoulder passes over the palm, so the shoulder-palm
+# distance shrinks unless the body rises with it.  Under this load the CoM settles ~7 mm below a
+# commanded height (soft DCM z task), so 0.14 m raises it ~0.133 m, which ends the arm nearly
+# straight (elbow about -0.3 rad) under the shoulder; the tool's static check at 0.13 m puts every
+# joint torque within its limit.  (0.13 m commanded ends the elbow at -0.47 rad, held at its
+# 40 N m limit.)
+COM_RISE = 0.14
+# N, limits.hand_max_force (sum of rho) for this scene instead of the default 150 N: the moment
+# about the toe line at the end, vertical palm force, needs 77 kg * 9.81 m/s^2 * 0.202 m / 0.52 m
+# = 293 N with the foot CoP on the toe line and 311 N with it 0.02 m inside the soles (CoM x
+# 0.342 m, palm 0.66 m, toes 0.14 m); sum(rho) = F_z sqrt(1 + mu^2) = 317 N for that.  320 N gives
+# that, and a larger cap only lets the controller's minimum-norm force split put more than the
+# need on the palm, which loads the elbow (its end torque: 88% of the limit at 320 N, 92% at 330 N).
+TABLE_HAND_MAX_FORCE = 320.0
+MU_HAND = 0.2               # the controller's default palm mu (config/momentum_controller.yaml)
+
+
+def test_com_moves_0_3_m_forward_leaning_on_the_table():
+    """Thesis 4.4, the full shift: with the right palm on a 0.72 m table the CoM moves 0.30 m
+    forward (to 0.20 m beyond the toes) with the hand carrying the load, without a fall."""
+    loop = _hand_loop("table", "hand_on_table", hand_max_force=TABLE_HAND_MAX_FORCE)
+    ctrl, world = loop.ctrl, loop.world
+    truth = lambda: world.ground_truth().palms["right"]  # noqa: E731
+    toe_x = max(world.frame_pose(f"{s}_sole")[0][0] for s in "lr") + SOLE_HALF_LENGTH
+    palm = world.frame_pose("r_palm")[0]
+    hand_link = world.link_index("r_hand")
+    touching = set()
+
+    def watch(k, r):
+        if k % 50 == 0:    # every 50 ms: which robot links touch the table
+            touching.update(pt[3] for pt in p.getContactPoints(world.robot, world.box,
+                                                               physicsClientId=world.client))
+    c0 = loop.com()
+    z0 = _pelvis_height(loop)
+    # 3 s minimum-jerk shift (dcm.com_ramp_time), then 1.5 s to settle: the end state is static
+    ctrl.set_com_target(ctrl.com_reference + np.array([COM_SHIFT_X, 0.0, COM_RISE]), world.time, duration=3.0)
+    loop.run(4.5, on_tick=watch)
+    c = loop.com()
+    palm_truth = truth()
+    fn = palm_truth.force[2]
+    # Static moment about the toe line (the foot CoP cannot be ahead of it): the palm's vertical
+    # force at lever (x_palm - x_toe) plus its backward friction force at height z_palm (at most
+    # mu/sqrt(2) F_z, the inner pyramid) must balance the weight at lever (x_CoM - x_toe).
+    weight = world.mass * 9.81
+    need = weight * (c[0] - toe_x) / (palm[0] - toe_x + MU_HAND / np.sqrt(2.0) * palm[2])
+    assert abs(c[0] - (c0[0] + COM_SHIFT_X)) < 0.015, f"CoM moved {c[0] - c0[0]:.3f} m, want 0.30 +- 0.015"
+    assert abs(c[2] - (c0[2] + COM_RISE)) < 0.015, f"CoM rose {c[2] - c0[2]:.3f} m, want {COM_RISE} +- 0.015 (same tolerance)"
+    assert palm_truth.in_contact and not palm_truth.sliding, "palm left the table or slides"
+    assert fn >= need, f"hand carries only {fn:.1f} N; the moment about the toes needs >= {need:.1f} N"
+    assert touching == {hand_link}, "a robot link other than the right hand touches the table"
+    # no fall: the pelvis rose with the CoM (0.1 m of the ~0.13 m, the legs straighten under it)
+    assert _pelvis_height(loop) > z0 + 0.1, "pelvis did not rise with the CoM: fell or sagged"
     assert loop.fallbacks == 0
     assert loop.max_violation <= ctrl.config.qp.max_violation

@@ -15,6 +15,16 @@ origin 0.984 m up). Upper arm forward-down, forearm about horizontal, hand horiz
 numerically with Pinocchio (shoulder_roll 0 puts the palm at the shoulder's y). The sim test
 tests/test_sim_world.py checks the palm lands on the box top.
 
+HAND_ON_TABLE: the start of the thesis 4.4 CoM shift in config/scenario_table.yaml. Crouched
+(knees 1.72 rad), torso pitched 0.71 rad forward and yawed 0.30 rad to the left, right arm reaching
+forward-down almost straight (elbow -0.39 rad) with the palm pad flat (z up, yaw 0) on the 0.72 m
+table top at (0.66, -0.11, 0.72) m, soles at the NOMINAL_STANCE place (toes at x = 0.14 m), pelvis
+upright at (-0.087, -0.033) m, CoM at (0.042, 0.0, 0.76) m. Solved by whole-body inverse
+kinematics with Pinocchio (tools/com_shift_feasibility.py --posture prints it): hard tasks soles,
+pelvis orientation, palm pose and CoM; torso, head and left arm held at their reference. From here
+the CoM can move 0.30 m forward (rising 0.13 m, which keeps the arm nearly straight as the shoulder
+passes over the palm) with every joint torque inside its URDF limit (the tool's static check).
+
 Every posture holds all 38 joints; `posture_vector(name_or_dict, joint_names)` turns one into an
 array in a given joint order.
 """
@@ -62,10 +72,23 @@ ARM_FOLDED: dict[str, float] = {**NOMINAL_STANCE, **_arm("r", 0.1, 0.0, -2.3, 1.
 ABOVE_BOX: dict[str, float] = {**NOMINAL_STANCE, **_arm("r", -0.5697, 0.0, -1.7476, 0.7465)}
 HAND_TO_BOX_PATH: tuple[str, ...] = ("nominal_stance", "arm_folded", "above_box", "hand_on_box")
 
+# Crouched behind the table, right palm on its top (whole-body IK, see module docstring).
+HAND_ON_TABLE: dict[str, float] = {
+    **NOMINAL_STANCE,
+    **{f"{s}_{j}": v for s in ("l", "r")
+       for j, v in (("hip_roll", 0.0650), ("hip_pitch", -1.0267), ("knee", 1.7181),
+                    ("ankle_pitch", -0.6915), ("ankle_roll", -0.0650))},
+    "torso_yaw": 0.3000, "torso_pitch": 0.7081, "torso_roll": -0.0022,
+    "l_shoulder_pitch": 0.0981, "l_shoulder_roll": 0.1498, "l_elbow_pitch": -0.4004, "neck_pitch": 0.0005,
+    "r_shoulder_pitch": -1.3726, "r_shoulder_roll": 0.0392, "r_shoulder_yaw": 0.0155,
+    "r_elbow_pitch": -0.3852, "r_elbow_roll": 0.0226, "r_wrist_pitch": -0.5204, "r_wrist_yaw": -0.3490,
+}
+
 POSTURES: dict[str, dict[str, float]] = {"nominal_stance": NOMINAL_STANCE,
                                          "hand_on_box": HAND_ON_BOX,
                                          "arm_folded": ARM_FOLDED,
-                                         "above_box": ABOVE_BOX}
+                                         "above_box": ABOVE_BOX,
+                                         "hand_on_table": HAND_ON_TABLE}
 
 
 def posture_vector(posture: str | Mapping[str, float], joint_names: Sequence[str]) -> np.ndarray:
