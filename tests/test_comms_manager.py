@@ -46,11 +46,14 @@ def graph():
             yield comms, probe, got
 
 
-def test_clock_advances_monotonically(graph):
+def test_clock_advances_monotonically_at_the_clock_rate(graph):
     _, _, got = graph
-    clock = [c.clock.sec + c.clock.nanosec * 1e-9 for c in got["clock"]]
-    assert len(clock) > 1000
-    assert all(b > a for a, b in zip(clock, clock[1:]))
+    clock = np.array([c.clock.sec + c.clock.nanosec * 1e-9 for c in got["clock"]])
+    assert len(clock) > 100
+    assert np.all(np.diff(clock) > 0)
+    assert np.median(np.diff(clock)) == pytest.approx(0.01, abs=1e-6)   # clock_rate 100 Hz (default)
+    joints = {t_of(m) for m in got["joints"]}
+    assert all(any(abs(t - j) < 1e-9 for j in joints) for t in clock[:5]), "/clock is not a tick's sim time"
 
 
 def test_sensor_topics_arrive_with_frames_at_the_control_rate(graph):

@@ -1,6 +1,7 @@
 """comms_manager: the hardware stand-in (thesis 3.2.2), a PyBullet world over DDS.
 
-Owns time. Each tick it publishes /clock and the sensors stamped with the tick's sim time, then
+Owns time. Each tick it publishes the sensors stamped with the tick's sim time (and /clock at
+`clock_rate`, 100 Hz by default: a node's ROS time has 10 ms resolution, the stamps 1 ms), then
 (lockstep, the default) waits for the effort command answering that stamp before it steps the
 physics, so a run is deterministic and as fast as the machine allows (tools/bench_lockstep.py
 measures it). Until a controller has sent a valid command, or while joint hold is forced, the
@@ -113,12 +114,18 @@ class CommsManager(Node):
         self.declare_parameter("duration", 0.0)          # s of sim time to run; 0 runs until shutdown
         self.declare_parameter("ground_truth_rate", 100.0)  # Hz (at most the control rate)
         self.declare_parameter("service_rate", 50.0)     # Hz of sim time at which services are served
+        # Hz of sim time (at most the control rate): every node with use_sim_time takes each /clock
+        # through its executor (0.2-0.9 ms of CPU apiece, tools/bench_graph.py); the nodes time
+        # their work by the sensor stamps, so ROS time only needs this resolution
+        self.declare_parameter("clock_rate", 100.0)
         p = {name: self.get_parameter(name).value for name in
              ("scenario", "gui", "physics_rate", "control_rate", "lockstep", "command_timeout",
-              "joint_hold", "duration", "ground_truth_rate", "service_rate", "box_mu_s", "box_mu_k", "solver_iterations")}
+              "joint_hold", "duration", "ground_truth_rate", "service_rate", "box_mu_s", "box_mu_k", "solver_iterations", "clock_rate")}
         if p["physics_rate"] <= 0 or p["control_rate"] <= 0 or p["control_rate"] > p["physics_rate"]:
             raise ValueError(f"need 0 < control_rate <= physics_rate, got control_rate={p['control_rate']} "
                              f"physics_rate={p['physics_rate']}")
+        if not p["clock_rate"] > 0:
+            raise ValueError(f"need clock_rate > 0 Hz (at most control_rate), got {p['clock_rate']}")
         self.params = p
         self.world = EscherWorld(scenario_with_overrides(p), gui=p["gui"], physics_rate=p["physics_rate"],
                                  solver_iterations=int(p["solver_iterations"]) or None)
@@ -152,6 +159,7 @@ class CommsManager(Node):
         self.make_messages()
         self.ground_truth_every = max(1, int(round(p["control_rate"] / max(p["ground_truth_rate"], 1e-9))))
         self.spin_every = max(1, int(round(p["control_rate"] / max(p["service_rate"], 1e-9))))
+        self.clock_every = max(1, int(round(p["control_rate"] / max(p["clock_rate"], 1e-9))))
         self.tick = 0
         self.create_service(ApplyWrench, "~/apply_wrench", self.on_apply_wrench)
         self.create_service(SetBool, "~/set_joint_hold", self.on_set_joint_hold)
@@ -237,8 +245,9 @@ class CommsManager(Node):
 
     def publish_sensors(self) -> None:
         t = to_time(self.world.time)
-        self.msg_clock.clock = t
-        publish_if_heard(self.pub_clock, self.msg_clock)
+        if self.tick % self.clock_every == 0:
+            self.msg_clock.clock = t
+            publish_if_heard(self.pub_clock, self.msg_clock)
         state = self.world.state()
         q, v = state.q, state.v
 

@@ -87,6 +87,7 @@ class FrictionEstimator(Node):
         self.abort_reason = ""
         self.motion_state: MotionState | None = None
         self.ticks_in_run = 0
+        self.run_stamp_ns = 0               # stamp of the run's newest tick (its setpoints carry it)
         self.dropped_at_start = 0
         self.latest_tick_time = math.nan   # s, sim time of the newest complete sensor tick
 
@@ -167,7 +168,7 @@ class FrictionEstimator(Node):
                     self.dropped_at_start = self.assembler.dropped
                     self.started.set()
                 out = self.run.step(tick)
-                self.last_output = out
+                self.last_output, self.run_stamp_ns = out, tick.stamp_ns
                 self.ticks_in_run += 1
                 if self.abort_reason:
                     self.finish(out, aborted=True)
@@ -195,8 +196,8 @@ class FrictionEstimator(Node):
         return msg
 
     def publish_setpoint(self, out: RunOutput, weight: float = 1.0) -> None:
-        sp = HandWrenchSetpoint(hand=self.run.request.hand, weight=weight)
-        sp.header.stamp = self.get_clock().now().to_msg()
+        """The hand wrench setpoint of `out`, stamped with the tick it answers."""
+        sp = self.stamped(HandWrenchSetpoint(hand=self.run.request.hand, weight=weight), self.run_stamp_ns)
         sp.wrench.force.x, sp.wrench.force.y, sp.wrench.force.z = (float(v) for v in out.setpoint)
         self.pub_setpoint.publish(sp)
 
@@ -275,8 +276,7 @@ class FrictionEstimator(Node):
               and math.isfinite(result.mu_s))
         msg = FrictionEstimate(state=FrictionEstimate.SUCCEEDED if ok else FrictionEstimate.ABORTED)
         if out is not None and isinstance(run, EstimationRun):
-            fill_estimate(msg, run, out, *self.tick_counts())
-            msg.header.stamp = self.get_clock().now().to_msg()
+            fill_estimate(self.stamped(msg, self.run_stamp_ns), run, out, *self.tick_counts())
         if ok:
             response.success, response.mu_s = True, float(result.mu_s)
             response.f_t_max, response.f_n_at_max = float(result.f_t_max), float(result.f_n_at_max)
