@@ -7,6 +7,7 @@
   <license>Apache-2.0</license>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>escher_core</exec_depend>
+  <exec_depend>escher_ros</exec_depend>
   <exec_depend>escher_interfaces</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>

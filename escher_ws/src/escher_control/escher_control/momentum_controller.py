@@ -27,7 +27,9 @@ means joint hold (before the first takeover the node stays silent; after it, it 
 """
 from __future__ import annotations
 
+import functools
 import sys
+import threading
 import time
 
 import numpy as np
@@ -42,6 +44,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool
 
 from escher_core.control import ControllerConfig, MomentumController
+from escher_ros.intake import IntakeThread, TakenByCaller, serialized, take
 
 RELIABLE = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
 LATCHED = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=2,
@@ -73,17 +76,29 @@ class MomentumControllerNode(Node):
 
         self.pub_effort = self.create_publisher(JointState, "/comms_manager/effort_commands", RELIABLE)
         self.pub_status = self.create_publisher(ControllerStatus, "~/status", RELIABLE)
-        self.create_subscription(Odometry, "/pelvis/odom", self.on_odom, RELIABLE)
-        self.create_subscription(JointState, "/joint_states", self.on_joint_states, RELIABLE)
-        self.create_subscription(ContactSet, "/motion_manager/contact_set", self.on_contact_set, LATCHED)
-        self.create_subscription(Bool, "/motion_manager/controller_active", self.on_mm_active, LATCHED)
-        self.create_subscription(ContactSet, "/motion_manager/hand_task_weights", self.on_task_weights, LATCHED)
-        self.create_subscription(HandWrenchSetpoint, "/motion_manager/hand_wrench", self.on_hand_wrench, LATCHED)
-        self.create_subscription(HandWrenchSetpoint, "/friction_estimator/hand_wrench", self.on_hand_wrench,
-                                 RELIABLE)
+        # the 1 kHz inputs are taken on the intake thread, which runs the tick (escher_ros.intake:
+        # no executor cost per message); the rest arrive through the executor, under the same lock
+        self.lock = threading.Lock()
+        direct = TakenByCaller()
+        self.odom_sub = self.create_subscription(Odometry, "/pelvis/odom", _taken_by_intake, RELIABLE,
+                                                 callback_group=direct)
+        fast = [self.odom_sub,
+                self.create_subscription(JointState, "/joint_states", _taken_by_intake, RELIABLE,
+                                         callback_group=direct),
+                self.create_subscription(HandWrenchSetpoint, "/friction_estimator/hand_wrench", _taken_by_intake,
+                                         RELIABLE, callback_group=direct)]
+        self.intake = IntakeThread(self, fast, self.on_fast_message, self.on_intake_error, name="controller_tick")
+        locked = functools.partial(serialized, self.lock)
+        self.create_subscription(ContactSet, "/motion_manager/contact_set", locked(self.on_contact_set), LATCHED)
+        self.create_subscription(Bool, "/motion_manager/controller_active", locked(self.on_mm_active), LATCHED)
+        self.create_subscription(ContactSet, "/motion_manager/hand_task_weights", locked(self.on_task_weights),
+                                 LATCHED)
+        self.create_subscription(HandWrenchSetpoint, "/motion_manager/hand_wrench", locked(self.on_hand_wrench),
+                                 LATCHED)
         # joint teleop (the manipulation state's posture input) and CoM shifts (thesis 4.4)
-        self.create_subscription(JointState, "~/posture_target", self.on_posture_target, RELIABLE)
-        self.create_subscription(PointStamped, "~/com_target", self.on_com_target, RELIABLE)
+        self.create_subscription(JointState, "~/posture_target", locked(self.on_posture_target), RELIABLE)
+        self.create_subscription(PointStamped, "~/com_target", locked(self.on_com_target), RELIABLE)
+        self.intake.start()
         self.get_logger().info(f"momentum controller ready ({len(self.names)} joints); taking over from joint "
                                f"hold {self.ctrl.config.settle_time:.2f} s after the first joint state "
                                "unless a motion manager sequences it")
@@ -99,11 +114,35 @@ class MomentumControllerNode(Node):
                 trial.set(p.name, p.value)
         except ValueError as err:
             return SetParametersResult(successful=False, reason=str(err))
-        for p in mine:
-            self.ctrl.set_parameter(p.name, p.value)
+        with self.lock:
+            for p in mine:
+                self.ctrl.set_parameter(p.name, p.value)
         return SetParametersResult(successful=True)
 
     # ------------------------------------------------------------------ inputs
+    def on_fast_message(self, topic: str, msg) -> None:
+        with self.lock:
+            if topic == "/joint_states":
+                self.catch_up_odom(msg.header.stamp)
+                self.on_joint_states(msg)
+            elif topic == "/pelvis/odom":
+                self.on_odom(msg)
+            else:
+                self.on_hand_wrench(msg)
+
+    def catch_up_odom(self, stamp) -> None:
+        """Take queued odometry up to the joint state's stamp, so one tick's state is consistent."""
+        while self.odom is None or _stamp_s(self.odom.header.stamp) < _stamp_s(stamp):
+            msg = take(self.odom_sub)
+            if msg is None:
+                return
+            self.on_odom(msg)
+
+    def on_intake_error(self, err: BaseException) -> None:
+        if rclpy.ok():  # else the context went down under the intake thread: shutting down anyway
+            self.get_logger().error(f"controller tick thread stopped: {type(err).__name__}: {err}; "
+                                    "no more commands (the comms manager falls back to joint hold)")
+
     def on_odom(self, msg: Odometry) -> None:
         self.odom = msg
 
@@ -247,6 +286,10 @@ class MomentumControllerNode(Node):
         self.pub_status.publish(s)
 
 
+def _taken_by_intake(_msg) -> None:
+    """The 1 kHz subscriptions' callback, never called: IntakeThread takes their messages."""
+
+
 def main(argv: list[str] | None = None) -> int:
     rclpy.init(args=argv if argv is not None else sys.argv)
     try:
@@ -260,6 +303,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         pass
     finally:
+        node.intake.stop()
         node.destroy_node()
         rclpy.try_shutdown()
     return 0

@@ -17,6 +17,7 @@ Parameters: config/motion_manager.yaml (use_sim_time defaults to true).
 from __future__ import annotations
 
 import sys
+import threading
 from pathlib import Path
 
 import rclpy
@@ -33,6 +34,7 @@ from std_srvs.srv import SetBool
 from escher_core import messages
 from escher_core.motion import HANDS, MotionConfig, MotionManager
 from escher_core.motion.config import PARAMETER_NAMES
+from escher_ros.intake import IntakeThread, TakenByCaller, serialized
 
 SENSOR_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
 
@@ -73,15 +75,24 @@ class MotionManagerNode(Node):
         self.pub_wrench = self.create_publisher(HandWrenchSetpoint, "~/hand_wrench", latched(len(HANDS)))
         self.pub_task = self.create_publisher(ContactSet, "~/hand_task_weights", latched())
         self.pub_active = self.create_publisher(Bool, "~/controller_active", latched())
-        self.create_subscription(JointState, "/joint_states", self.on_joint_states, SENSOR_QOS)
-        self.create_subscription(Odometry, "/pelvis/odom", self.on_odom, SENSOR_QOS)
-        self.create_service(SetBehavior, "~/set_behavior", self.on_set_behavior)
-        self.create_service(SetContact, "~/set_contact", self.on_set_contact)
-        self.create_service(SetBool, "~/suspend_slip_safeguard", self.on_suspend)
+        # the 1 kHz sensors are taken on the intake thread, which runs the tick (escher_ros.intake:
+        # no executor cost per message); the services run in the executor, under the same lock
+        self.lock = threading.Lock()
+        direct = TakenByCaller()
+        sensors = [self.create_subscription(JointState, "/joint_states", _taken_by_intake, SENSOR_QOS,
+                                            callback_group=direct),
+                   self.create_subscription(Odometry, "/pelvis/odom", _taken_by_intake, SENSOR_QOS,
+                                            callback_group=direct)]
+        self.intake = IntakeThread(self, sensors, serialized(self.lock, self.on_sensor), self.on_intake_error,
+                                   name="motion_tick")
+        self.create_service(SetBehavior, "~/set_behavior", serialized(self.lock, self.on_set_behavior))
+        self.create_service(SetContact, "~/set_contact", serialized(self.lock, self.on_set_contact))
+        self.create_service(SetBool, "~/suspend_slip_safeguard", serialized(self.lock, self.on_suspend))
         self.odom: Odometry | None = None
         self.last_tick: float | None = None
         self._last = {}
         self.publish(force=True)
+        self.intake.start()
         self.get_logger().info(f"motion manager up in {self.core.behavior}; "
                                f"{'kinematics from ' + str(self.kinematics.model.urdf_path) if self.kinematics else 'NO robot model: stand and multi-contact are refused'}")
 
@@ -96,6 +107,17 @@ class MotionManagerNode(Node):
             return None
 
     # ------------------------------------------------------------------ inputs
+    def on_sensor(self, topic: str, msg) -> None:
+        if topic == "/joint_states":
+            self.on_joint_states(msg)
+        else:
+            self.on_odom(msg)
+
+    def on_intake_error(self, err: BaseException) -> None:
+        if rclpy.ok():  # else the context went down under the intake thread: shutting down anyway
+            self.get_logger().error(f"motion manager tick thread stopped: {type(err).__name__}: {err}; "
+                                    "the state machines no longer see the robot")
+
     def on_odom(self, msg: Odometry) -> None:
         self.odom = msg
 
@@ -198,6 +220,10 @@ class MotionManagerNode(Node):
             self.pub_active.publish(Bool(data=bool(out.controller_active)))
 
 
+def _taken_by_intake(_msg) -> None:
+    """The sensor subscriptions' callback, never called: IntakeThread takes their messages."""
+
+
 def _sim_time_given(argv: list[str]) -> bool:
     """Whether use_sim_time is set on the command line or in a --params-file given there."""
     for i, arg in enumerate(argv):
@@ -227,6 +253,7 @@ def main(argv: list[str] | None = None) -> int:
     except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
         pass
     finally:
+        node.intake.stop()
         node.destroy_node()
         rclpy.try_shutdown()
     return 0

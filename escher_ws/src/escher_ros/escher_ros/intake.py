@@ -4,7 +4,8 @@ An rclpy executor costs tens to hundreds of microseconds of Python per callback 
 wait set over every entity of the node each time), too much for five sensor topics at 1 kHz. A
 node that must see every sensor message therefore puts those subscriptions in a `TakenByCaller`
 group, which the executor never waits on or runs, and takes them itself: `ReadyWaiter.wait()`
-blocks until one has a message, `take()` returns it. `IntakeThread` does both on its own thread.
+blocks until one has a message, `take()` returns it. `IntakeThread` does both on its own thread;
+`serialized()` puts the executor's callbacks under the same lock as the thread's work.
 """
 from __future__ import annotations
 
@@ -29,6 +30,15 @@ class TakenByCaller(CallbackGroup):
 
     def ending_execution(self, entity) -> None:
         pass
+
+
+def serialized(lock: threading.Lock, callback: Callable) -> Callable:
+    """`callback` (a subscription's or service's) run under `lock`: for a node whose tick runs on
+    an IntakeThread while the executor serves its other subscriptions and services."""
+    def run(*args):
+        with lock:
+            return callback(*args)
+    return run
 
 
 class ReadyWaiter:
