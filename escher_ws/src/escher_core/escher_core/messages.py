@@ -7,6 +7,8 @@ No rclpy import here.
 """
 from __future__ import annotations
 
+import struct
+
 import numpy as np
 
 
@@ -19,6 +21,18 @@ def stamp_seconds(msg) -> float:
 def stamp_nanoseconds(msg) -> int:
     stamp = msg.header.stamp
     return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+
+
+def cdr_header_stamp_nanoseconds(data: bytes) -> int:
+    """header.stamp (ns) of a CDR-serialized message whose first field is a std_msgs/Header
+    (JointState, Odometry, WrenchStamped, Imu, ...), read without deserializing the message:
+    after the 4-byte encapsulation header come stamp.sec (int32) and stamp.nanosec (uint32), in
+    the byte order the encapsulation names (0x0001 little endian, 0x0000 big endian)."""
+    if len(data) < 12:
+        raise ValueError(f"{len(data)} bytes: too short for a CDR message with a header")
+    order = "<" if data[1] & 1 else ">"
+    sec, nanosec = struct.unpack_from(order + "iI", data, 4)
+    return sec * 1_000_000_000 + nanosec
 
 
 def vector3(v) -> np.ndarray:

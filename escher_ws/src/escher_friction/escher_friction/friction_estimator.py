@@ -33,6 +33,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Imu, JointState
 from std_srvs.srv import SetBool
 
+from escher_core import messages
 from escher_core.friction.observer import ObserverConfig
 from escher_core.friction.run import EstimationRequest, EstimationRun, RunOutput
 from escher_core.friction.ticks import TickAssembler
@@ -100,7 +101,10 @@ class FrictionEstimator(Node):
                 for topic, msg_type in SENSOR_TYPES.items()]
         subs.append(self.create_subscription(MotionState, STATE_TOPIC, _taken_by_intake, LATCHED,
                                              callback_group=direct))
-        self.intake = IntakeThread(self, subs, self.on_message, self.on_intake_error, name="sensor_intake")
+        # while no request is served the sensors are taken serialized: only their stamps are read
+        self.intake = IntakeThread(self, subs, self.on_message, self.on_intake_error, name="sensor_intake",
+                                   raw=lambda topic: topic != STATE_TOPIC and not self.busy)
+        self.newest_raw_ns = -1    # newest stamp taken serialized: ticks up to it are incomplete
         self.pub_setpoint = self.create_publisher(HandWrenchSetpoint, "~/hand_wrench", 10)
         self.pub_progress = self.create_publisher(FrictionEstimate, "~/progress", 100)
         self.pub_result = self.create_publisher(FrictionEstimate, "~/result", LATCHED)
@@ -150,6 +154,14 @@ class FrictionEstimator(Node):
                 self.finished.set()
 
     def on_sensor(self, topic: str, msg) -> None:
+        if isinstance(msg, bytes):   # idle: keep the newest stamp only
+            stamp = messages.cdr_header_stamp_nanoseconds(msg)
+            self.newest_raw_ns = max(self.newest_raw_ns, stamp)
+            self.latest_tick_time = self.newest_raw_ns * 1e-9
+            return
+        if self.newest_raw_ns >= 0:  # the first deserialized message since idling
+            self.assembler.skip_through(self.newest_raw_ns)
+            self.newest_raw_ns = -1
         ticks = self.assembler.add(topic, msg)
         with self.lock:
             self.latest_tick_time = ticks[-1].t if ticks else self.latest_tick_time

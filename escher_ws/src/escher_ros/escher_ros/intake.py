@@ -71,10 +71,11 @@ class ReadyWaiter:
         self.wait_set.destroy_when_not_in_use()
 
 
-def take(subscription):
-    """The next queued message of `subscription`, or None (no executor involved)."""
+def take(subscription, raw: bool = False):
+    """The next queued message of `subscription`, or None (no executor involved); with `raw`,
+    its serialized bytes (no deserialization: about 20-60 us less per sensor message)."""
     with subscription.handle:
-        taken = subscription.handle.take_message(subscription.msg_type, False)
+        taken = subscription.handle.take_message(subscription.msg_type, raw)
     return None if taken is None else taken[0]
 
 
@@ -84,12 +85,15 @@ class IntakeThread:
     The topics are taken in turn, one message each per round, so that messages of the same
     instant from different topics reach `handle` close together even when a backlog has built up.
     An exception in `handle` is reported through `on_error(exc)` and stops the thread.
+    `raw(topic)`, if given, is asked before each take: True hands `handle` the serialized bytes.
     """
 
     def __init__(self, node: Node, subscriptions: Sequence, handle: Callable[[str, object], None],
-                 on_error: Callable[[BaseException], None], name: str = "intake") -> None:
+                 on_error: Callable[[BaseException], None], name: str = "intake",
+                 raw: Callable[[str], bool] | None = None) -> None:
         self.subscriptions = list(subscriptions)
         self.handle, self.on_error = handle, on_error
+        self.raw = raw or (lambda _topic: False)
         self.waiter = ReadyWaiter(node, subscriptions=self.subscriptions)
         self.stopping = threading.Event()
         self.thread = threading.Thread(target=self._run, name=name, daemon=True)
@@ -112,7 +116,7 @@ class IntakeThread:
                 pending = list(self.subscriptions)
                 while pending and not self.stopping.is_set():
                     for sub in list(pending):
-                        msg = take(sub)
+                        msg = take(sub, self.raw(sub.topic_name))
                         if msg is None:
                             pending.remove(sub)
                             continue

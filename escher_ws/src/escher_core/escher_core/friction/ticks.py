@@ -74,6 +74,13 @@ class TickAssembler:
             self.last_stamp = oldest
         return ticks
 
+    def skip_through(self, stamp_ns: int) -> None:
+        """Ignore every message stamped at or before `stamp_ns` (some of those ticks' messages
+        went elsewhere): the next tick is the first one entirely after it."""
+        for s in [s for s in self.partial if s <= stamp_ns]:
+            del self.partial[s]
+        self.last_stamp = max(self.last_stamp, int(stamp_ns))
+
     def build(self, stamp: int, parts: dict[str, object]) -> SensorTick:
         q, v, _ = messages.robot_configuration(parts["odom"], parts["joints"], self.joint_names)
         sf, gyro, orientation = messages.imu(parts["imu"])
