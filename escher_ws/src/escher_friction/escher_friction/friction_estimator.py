@@ -77,8 +77,14 @@ class FrictionEstimator(Node):
         # push past the surface's cone to find it (thesis 5.4); the estimate replaces it afterwards
         self.declare_parameter("probe_friction", 2.0)
         self.declare_parameter("sensor_timeout", 10.0)           # s of wall time without a sensor tick
+        # s of sim time an incomplete tick waits for its missing messages before it is given up:
+        # a sample DDS lost is resent by reliable repair, which can take a writer heartbeat period
+        self.declare_parameter("tick_horizon", 2.0)
+        horizon = float(self.get_parameter("tick_horizon").value)
+        if not horizon > 0:
+            raise ValueError(f"tick_horizon must be > 0 s, got {horizon}")
         self.model = RobotModel()
-        self.assembler = TickAssembler(self.model.joint_names)
+        self.assembler = TickAssembler(self.model.joint_names, horizon_ns=int(horizon * 1e9))
         self.lock = threading.Lock()
         self.run: EstimationRun | None = None
         self.finished = threading.Event()
@@ -364,7 +370,12 @@ class _PendingRun:
 
 def main(argv: list[str] | None = None) -> int:
     rclpy.init(args=argv if argv is not None else sys.argv)
-    node = FrictionEstimator()
+    try:
+        node = FrictionEstimator()
+    except ValueError as err:
+        print(f"friction_estimator: {err}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
     executor = MultiThreadedExecutor(num_threads=4)
     executor.add_node(node)
     try:
