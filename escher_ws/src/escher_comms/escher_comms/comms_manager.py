@@ -33,7 +33,6 @@ from escher_interfaces.srv import ApplyWrench
 from geometry_msgs.msg import PointStamped, Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
@@ -44,6 +43,7 @@ from std_srvs.srv import SetBool
 from escher_core.sim.scenario import Scenario, load_scenario
 from escher_core.sim.world import EscherWorld
 from escher_ros.intake import ReadyWaiter, take
+from escher_ros.node_main import run_node
 
 # reliable with 1 s of history at 1 kHz: a subscriber held up by machine load (the bag recorder)
 # gets the messages resent instead of losing them
@@ -327,6 +327,11 @@ class CommsManager(Node):
             self.command_waiter.wait(min(max(timeout, 0.0), 0.01))   # short slices: rclpy.ok() stays watched
         return None
 
+    def destroy_node(self) -> None:
+        self.command_waiter.destroy()
+        self.service_waiter.destroy()
+        super().destroy_node()
+
     def run(self, executor: SingleThreadedExecutor) -> None:
         lockstep = bool(self.params["lockstep"])
         duration = float(self.params["duration"])
@@ -359,28 +364,7 @@ class CommsManager(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    rclpy.init(args=argv if argv is not None else sys.argv)
-    try:
-        node = CommsManager()
-    except (ValueError, FileNotFoundError) as err:
-        print(f"comms_manager: {err}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
-        node.run(executor)
-    except KeyboardInterrupt:
-        pass
-    except _rclpy.RCLError:
-        if rclpy.ok():   # else a signal shut the context down in the middle of a tick: a clean exit
-            raise
-    finally:
-        node.command_waiter.destroy()
-        node.service_waiter.destroy()
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node("comms_manager", CommsManager, argv, spin=lambda node, executor: node.run(executor))
 
 
 if __name__ == "__main__":

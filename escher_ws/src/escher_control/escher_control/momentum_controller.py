@@ -44,7 +44,8 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool
 
 from escher_core.control import ControllerConfig, MomentumController
-from escher_ros.intake import IntakeThread, TakenByCaller, serialized, take
+from escher_ros.intake import IntakeThread, TakenByCaller, serialized, take, taken_by_intake
+from escher_ros.node_main import run_node
 
 RELIABLE = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
 LATCHED = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=2,
@@ -80,12 +81,12 @@ class MomentumControllerNode(Node):
         # no executor cost per message); the rest arrive through the executor, under the same lock
         self.lock = threading.Lock()
         direct = TakenByCaller()
-        self.odom_sub = self.create_subscription(Odometry, "/pelvis/odom", _taken_by_intake, RELIABLE,
+        self.odom_sub = self.create_subscription(Odometry, "/pelvis/odom", taken_by_intake, RELIABLE,
                                                  callback_group=direct)
         fast = [self.odom_sub,
-                self.create_subscription(JointState, "/joint_states", _taken_by_intake, RELIABLE,
+                self.create_subscription(JointState, "/joint_states", taken_by_intake, RELIABLE,
                                          callback_group=direct),
-                self.create_subscription(HandWrenchSetpoint, "/friction_estimator/hand_wrench", _taken_by_intake,
+                self.create_subscription(HandWrenchSetpoint, "/friction_estimator/hand_wrench", taken_by_intake,
                                          RELIABLE, callback_group=direct)]
         self.intake = IntakeThread(self, fast, self.on_fast_message, self.on_intake_error, name="controller_tick")
         locked = functools.partial(serialized, self.lock)
@@ -102,6 +103,10 @@ class MomentumControllerNode(Node):
         self.get_logger().info(f"momentum controller ready ({len(self.names)} joints); taking over from joint "
                                f"hold {self.ctrl.config.settle_time:.2f} s after the first joint state "
                                "unless a motion manager sequences it")
+
+    def destroy_node(self) -> None:
+        self.intake.stop()
+        super().destroy_node()
 
     # ------------------------------------------------------------------ parameters
     def on_set_parameters(self, params) -> SetParametersResult:
@@ -286,27 +291,8 @@ class MomentumControllerNode(Node):
         self.pub_status.publish(s)
 
 
-def _taken_by_intake(_msg) -> None:
-    """The 1 kHz subscriptions' callback, never called: IntakeThread takes their messages."""
-
-
 def main(argv: list[str] | None = None) -> int:
-    rclpy.init(args=argv if argv is not None else sys.argv)
-    try:
-        node = MomentumControllerNode()
-    except (ValueError, FileNotFoundError) as err:
-        print(f"momentum_controller: {err}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    try:
-        rclpy.spin(node)
-    except KeyboardInterrupt:
-        pass
-    finally:
-        node.intake.stop()
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node("momentum_controller", MomentumControllerNode, argv)
 
 
 if __name__ == "__main__":

@@ -25,7 +25,7 @@ from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import Parameter as ParameterMsg
 from rcl_interfaces.msg import ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -38,7 +38,8 @@ from escher_core.friction.observer import ObserverConfig
 from escher_core.friction.run import EstimationRequest, EstimationRun, RunOutput
 from escher_core.friction.ticks import TickAssembler
 from escher_core.model.robot_model import RobotModel
-from escher_ros.intake import IntakeThread, TakenByCaller
+from escher_ros.intake import IntakeThread, TakenByCaller, taken_by_intake
+from escher_ros.node_main import run_node
 
 SENSOR_TYPES = {"/joint_states": JointState, "/pelvis/odom": Odometry, "/left_ankle_ft/wrench": WrenchStamped,
                 "/right_ankle_ft/wrench": WrenchStamped, "/pelvis_imu/imu": Imu}
@@ -103,9 +104,9 @@ class FrictionEstimator(Node):
         # (and the motion state with them, so that a state and the sensors of the same instant are
         # seen in the order they were sent)
         direct = TakenByCaller()
-        subs = [self.create_subscription(msg_type, topic, _taken_by_intake, SENSOR_QOS, callback_group=direct)
+        subs = [self.create_subscription(msg_type, topic, taken_by_intake, SENSOR_QOS, callback_group=direct)
                 for topic, msg_type in SENSOR_TYPES.items()]
-        subs.append(self.create_subscription(MotionState, STATE_TOPIC, _taken_by_intake, LATCHED,
+        subs.append(self.create_subscription(MotionState, STATE_TOPIC, taken_by_intake, LATCHED,
                                              callback_group=direct))
         # while no request is served the sensors are taken serialized: only their stamps are read
         self.intake = IntakeThread(self, subs, self.on_message, self.on_intake_error, name="sensor_intake",
@@ -123,6 +124,10 @@ class FrictionEstimator(Node):
                                                  callback_group=clients)
         self.create_service(EstimateFriction, "~/estimate", self.on_estimate, callback_group=ReentrantCallbackGroup())
         self.intake.start()
+
+    def destroy_node(self) -> None:
+        self.intake.stop()
+        super().destroy_node()
 
     # --- inputs (on the intake thread) ------------------------------------------------------
     def on_message(self, topic: str, msg) -> None:
@@ -355,10 +360,6 @@ class FrictionEstimator(Node):
         return future.result()
 
 
-def _taken_by_intake(_msg) -> None:
-    """The sensor subscriptions' callback, never called: IntakeThread takes their messages."""
-
-
 class _PendingRun:
     """A request accepted but not started: t0 < 0 until the first sensor tick."""
 
@@ -369,24 +370,9 @@ class _PendingRun:
 
 
 def main(argv: list[str] | None = None) -> int:
-    rclpy.init(args=argv if argv is not None else sys.argv)
-    try:
-        node = FrictionEstimator()
-    except ValueError as err:
-        print(f"friction_estimator: {err}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    executor = MultiThreadedExecutor(num_threads=4)
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except KeyboardInterrupt:
-        pass
-    finally:
-        node.intake.stop()
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    # threads: the service waits for the run while the executor serves the clients it calls
+    return run_node("friction_estimator", FrictionEstimator, argv,
+                    executor=lambda: MultiThreadedExecutor(num_threads=4))
 
 
 if __name__ == "__main__":

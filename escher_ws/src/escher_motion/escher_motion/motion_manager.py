@@ -34,7 +34,8 @@ from std_srvs.srv import SetBool
 from escher_core import messages
 from escher_core.motion import HANDS, MotionConfig, MotionManager
 from escher_core.motion.config import PARAMETER_NAMES
-from escher_ros.intake import IntakeThread, TakenByCaller, serialized
+from escher_ros.intake import IntakeThread, TakenByCaller, serialized, taken_by_intake
+from escher_ros.node_main import run_node
 
 SENSOR_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
 
@@ -79,9 +80,9 @@ class MotionManagerNode(Node):
         # no executor cost per message); the services run in the executor, under the same lock
         self.lock = threading.Lock()
         direct = TakenByCaller()
-        sensors = [self.create_subscription(JointState, "/joint_states", _taken_by_intake, SENSOR_QOS,
+        sensors = [self.create_subscription(JointState, "/joint_states", taken_by_intake, SENSOR_QOS,
                                             callback_group=direct),
-                   self.create_subscription(Odometry, "/pelvis/odom", _taken_by_intake, SENSOR_QOS,
+                   self.create_subscription(Odometry, "/pelvis/odom", taken_by_intake, SENSOR_QOS,
                                             callback_group=direct)]
         self.intake = IntakeThread(self, sensors, serialized(self.lock, self.on_sensor), self.on_intake_error,
                                    name="motion_tick")
@@ -95,6 +96,10 @@ class MotionManagerNode(Node):
         self.intake.start()
         self.get_logger().info(f"motion manager up in {self.core.behavior}; "
                                f"{'kinematics from ' + str(self.kinematics.model.urdf_path) if self.kinematics else 'NO robot model: stand and multi-contact are refused'}")
+
+    def destroy_node(self) -> None:
+        self.intake.stop()
+        super().destroy_node()
 
     def _load_kinematics(self, urdf: str):
         try:
@@ -220,10 +225,6 @@ class MotionManagerNode(Node):
             self.pub_active.publish(Bool(data=bool(out.controller_active)))
 
 
-def _taken_by_intake(_msg) -> None:
-    """The sensor subscriptions' callback, never called: IntakeThread takes their messages."""
-
-
 def _sim_time_given(argv: list[str]) -> bool:
     """Whether use_sim_time is set on the command line or in a --params-file given there."""
     for i, arg in enumerate(argv):
@@ -240,23 +241,8 @@ def _sim_time_given(argv: list[str]) -> bool:
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(argv if argv is not None else sys.argv)
-    rclpy.init(args=argv)
     overrides = [] if _sim_time_given(argv) else [Parameter("use_sim_time", Parameter.Type.BOOL, True)]
-    try:
-        node = MotionManagerNode(parameter_overrides=overrides)
-    except ValueError as err:
-        print(f"motion_manager: {err}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
-        pass
-    finally:
-        node.intake.stop()
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node("motion_manager", lambda: MotionManagerNode(parameter_overrides=overrides), argv)
 
 
 if __name__ == "__main__":

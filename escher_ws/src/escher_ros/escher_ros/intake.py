@@ -32,6 +32,10 @@ class TakenByCaller(CallbackGroup):
         pass
 
 
+def taken_by_intake(_msg) -> None:
+    """The callback of a subscription in a TakenByCaller group: never called (its owner takes)."""
+
+
 def serialized(lock: threading.Lock, callback: Callable) -> Callable:
     """`callback` (a subscription's or service's) run under `lock`: for a node whose tick runs on
     an IntakeThread while the executor serves its other subscriptions and services."""
