@@ -157,19 +157,23 @@ class CommsManager(Node):
                                                     self.on_command, COMMAND_QOS)
         self.command_waiter = ReadyWaiter(self, subscriptions=[self.command_sub])
         self.make_messages()
-        self.ground_truth_every = max(1, int(round(p["control_rate"] / max(p["ground_truth_rate"], 1e-9))))
-        self.spin_every = max(1, int(round(p["control_rate"] / max(p["service_rate"], 1e-9))))
-        self.clock_every = max(1, int(round(p["control_rate"] / max(p["clock_rate"], 1e-9))))
+        self.ground_truth_every = self.ticks_per_period(p["ground_truth_rate"])
+        self.spin_every = self.ticks_per_period(p["service_rate"])
+        self.clock_every = self.ticks_per_period(p["clock_rate"])
         self.tick = 0
         self.create_service(ApplyWrench, "~/apply_wrench", self.on_apply_wrench)
         self.create_service(SetBool, "~/set_joint_hold", self.on_set_joint_hold)
         # the executor is spun only when a request (ours or a parameter service's) is waiting, and
         # once per second of sim time for the rest (QoS event callbacks)
         self.service_waiter = ReadyWaiter(self, services=self.services)
-        self.full_spin_every = max(1, int(round(p["control_rate"])))
+        self.full_spin_every = self.ticks_per_period(1.0)
         self.get_logger().info(
             f"scenario '{p['scenario']}', physics {p['physics_rate']:.0f} Hz, control {p['control_rate']:.0f} Hz, "
             f"{'lockstep' if p['lockstep'] else 'real time'}; robot in joint hold until a controller commands")
+
+    def ticks_per_period(self, rate_hz: float) -> int:
+        """Control ticks between two events at `rate_hz` (Hz of sim time; at least every tick)."""
+        return max(1, int(round(self.params["control_rate"] / max(rate_hz, 1e-9))))
 
     # --- commands --------------------------------------------------------------------------
     def on_command(self, msg: JointState) -> None:

@@ -88,8 +88,9 @@ class MomentumControllerNode(Node):
                                          callback_group=direct),
                 self.create_subscription(HandWrenchSetpoint, "/friction_estimator/hand_wrench", taken_by_intake,
                                          RELIABLE, callback_group=direct)]
-        self.intake = IntakeThread(self, fast, self.on_fast_message, self.on_intake_error, name="controller_tick")
         locked = functools.partial(serialized, self.lock)
+        self.intake = IntakeThread(self, fast, locked(self.on_fast_message), self.on_intake_error,
+                                   name="controller_tick")
         self.create_subscription(ContactSet, "/motion_manager/contact_set", locked(self.on_contact_set), LATCHED)
         self.create_subscription(Bool, "/motion_manager/controller_active", locked(self.on_mm_active), LATCHED)
         self.create_subscription(ContactSet, "/motion_manager/hand_task_weights", locked(self.on_task_weights),
@@ -126,14 +127,13 @@ class MomentumControllerNode(Node):
 
     # ------------------------------------------------------------------ inputs
     def on_fast_message(self, topic: str, msg) -> None:
-        with self.lock:
-            if topic == "/joint_states":
-                self.catch_up_odom(msg.header.stamp)
-                self.on_joint_states(msg)
-            elif topic == "/pelvis/odom":
-                self.on_odom(msg)
-            else:
-                self.on_hand_wrench(msg)
+        if topic == "/joint_states":
+            self.catch_up_odom(msg.header.stamp)
+            self.on_joint_states(msg)
+        elif topic == "/pelvis/odom":
+            self.on_odom(msg)
+        else:
+            self.on_hand_wrench(msg)
 
     def catch_up_odom(self, stamp) -> None:
         """Take queued odometry up to the joint state's stamp, so one tick's state is consistent."""

@@ -27,6 +27,7 @@ from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool
 from std_srvs.srv import SetBool
@@ -85,11 +86,12 @@ class MotionManagerNode(Node):
                    self.create_subscription(Odometry, "/pelvis/odom", taken_by_intake, SENSOR_QOS,
                                             callback_group=direct)]
         self.intake = IntakeThread(self, sensors, serialized(self.lock, self.on_sensor), self.on_intake_error,
-                                   name="motion_tick")
+                                   name="motion_tick", raw=lambda _topic: True)
         self.create_service(SetBehavior, "~/set_behavior", serialized(self.lock, self.on_set_behavior))
         self.create_service(SetContact, "~/set_contact", serialized(self.lock, self.on_set_contact))
         self.create_service(SetBool, "~/suspend_slip_safeguard", serialized(self.lock, self.on_suspend))
         self.odom: Odometry | None = None
+        self.odom_data: bytes | None = None   # newer odometry, serialized, not yet needed by a tick
         self.last_tick: float | None = None
         self._last = {}
         self.publish(force=True)
@@ -112,11 +114,22 @@ class MotionManagerNode(Node):
             return None
 
     # ------------------------------------------------------------------ inputs
-    def on_sensor(self, topic: str, msg) -> None:
-        if topic == "/joint_states":
-            self.on_joint_states(msg)
-        else:
-            self.on_odom(msg)
+    def on_sensor(self, topic: str, data: bytes) -> None:
+        """Serialized sensor messages (1 kHz): only the joint states of a due tick (update_rate)
+        and the odometry it uses are deserialized."""
+        if topic != "/joint_states":
+            self.odom_data = data
+            return
+        if not self.due(messages.cdr_header_stamp_nanoseconds(data) * 1e-9):
+            return
+        if self.odom_data is not None:
+            self.on_odom(deserialize_message(self.odom_data, Odometry))
+            self.odom_data = None
+        self.on_joint_states(deserialize_message(data, JointState))
+
+    def due(self, t: float) -> bool:
+        """Whether a tick at sim time t (s) is due: update_period after the last one (or time went back)."""
+        return self.last_tick is None or not 0.0 <= t - self.last_tick < self.update_period - 1e-9
 
     def on_intake_error(self, err: BaseException) -> None:
         if rclpy.ok():  # else the context went down under the intake thread: shutting down anyway
@@ -128,7 +141,7 @@ class MotionManagerNode(Node):
 
     def on_joint_states(self, msg: JointState) -> None:
         t = messages.stamp_seconds(msg)
-        if self.last_tick is not None and 0.0 <= t - self.last_tick < self.update_period - 1e-9:
+        if not self.due(t):
             return
         self.last_tick = t
         inputs = None

@@ -101,7 +101,6 @@ class IntakeThread:
         self.waiter = ReadyWaiter(node, subscriptions=self.subscriptions)
         self.stopping = threading.Event()
         self.thread = threading.Thread(target=self._run, name=name, daemon=True)
-        self.taken = 0
 
     def start(self) -> None:
         self.thread.start()
@@ -124,7 +123,6 @@ class IntakeThread:
                         if msg is None:
                             pending.remove(sub)
                             continue
-                        self.taken += 1
                         self.handle(sub.topic_name, msg)
         except BaseException as err:  # noqa: BLE001 - the owner decides (log, abort the run)
             self.on_error(err)
