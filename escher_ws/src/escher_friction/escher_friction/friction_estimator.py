@@ -34,6 +34,7 @@ from sensor_msgs.msg import Imu, JointState
 from std_srvs.srv import SetBool
 
 from escher_core import messages
+from escher_core.friction.cog_acceleration import MEASURED_IMU_WEIGHT, imu_weight_from_setting
 from escher_core.friction.observer import ObserverConfig
 from escher_core.friction.run import EstimationRequest, EstimationRun, RunOutput
 from escher_core.friction.ticks import TickAssembler
@@ -58,6 +59,9 @@ def fill_estimate(msg: FrictionEstimate, run: EstimationRun, out: RunOutput, tic
     msg.start_time, msg.step, msg.step_period = run.t0, r.step, r.step_period
     msg.hold_time, msg.max_tangential_force, msg.direction = r.hold_time, r.max_tangential_force, r.direction
     msg.ticks, msg.dropped_ticks = ticks, dropped
+    setting = run.observer.cog.fixed_weight
+    msg.imu_weight_setting = MEASURED_IMU_WEIGHT if setting is None else float(setting)
+    msg.imu_weight = [float(w) for w in run.observer.cog.imu_weight]
     return msg
 
 
@@ -72,6 +76,9 @@ class FrictionEstimator(Node):
         self.declare_parameter("ramp_down_time", 1.0)             # s
         self.declare_parameter("force_cutoff_hz", 5.0)            # low-pass of the ankle forces
         self.declare_parameter("dt", 0.001)                       # s, the sensor tick
+        # the IMU's weight in the CoG-acceleration fusion: -1 = measured in the calibration second
+        # (minimum variance); 0.5 = the thesis's equal fusion; any value in [0, 1] fixes it
+        self.declare_parameter("imu_weight", MEASURED_IMU_WEIGHT)
         self.declare_parameter("progress_rate", 50.0)             # Hz of sim time
         self.declare_parameter("controller_node", "momentum_controller")
         # the hand's friction in the controller while probing: the controller must be allowed to
@@ -82,6 +89,7 @@ class FrictionEstimator(Node):
         # a sample DDS lost is resent by reliable repair, which can take a writer heartbeat period
         self.declare_parameter("tick_horizon", 2.0)
         horizon = float(self.get_parameter("tick_horizon").value)
+        self.imu_weight = imu_weight_from_setting(float(self.get_parameter("imu_weight").value))
         if not horizon > 0:
             raise ValueError(f"tick_horizon must be > 0 s, got {horizon}")
         self.model = RobotModel()
@@ -211,7 +219,8 @@ class FrictionEstimator(Node):
     # --- the run ---------------------------------------------------------------------------
     def start_run(self, request: EstimationRequest, t0: float) -> EstimationRun:
         config = ObserverConfig(dt=float(self.get_parameter("dt").value),
-                                force_cutoff_hz=float(self.get_parameter("force_cutoff_hz").value))
+                                force_cutoff_hz=float(self.get_parameter("force_cutoff_hz").value),
+                                imu_weight=self.imu_weight)
         return EstimationRun(self.model, request, t0, config)
 
     def stamped(self, msg, stamp_ns: int):

@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from escher_core.friction.cog_acceleration import CogAcceleration
+from escher_core.friction.cog_acceleration import CogAcceleration, check_imu_weight
 from escher_core.friction.filters import LowPass
 from escher_core.friction.hand_force import (PALM_FRAMES, SENSOR_FRAMES, ground_force_on_foot,
                                              hand_force_world, mass_below_joint, to_contact_frame)
@@ -23,10 +23,16 @@ class ObserverConfig:
     imu_std: float = 0.05            # m/s^2, IMU noise assumed by the Kalman filter
     imu_jerk_std: float = 20.0       # m/s^3, the Kalman random-walk rate
     kinematic_cutoff_hz: float = 10.0
+    # the IMU's weight in the CoG-acceleration fusion: None = measured in the calibration second
+    # (minimum variance, escher_core.friction.cog_acceleration); 0.5 = the thesis's equal fusion
+    imu_weight: float | None = None
+    fusion_window: float = 0.25      # s, the mean whose noise that fusion minimises (EstimationRun:
+                                     # the request's average_window)
 
     def __post_init__(self):
         if not self.dt > 0:
             raise ValueError(f"observer dt must be > 0 s, got {self.dt}")
+        check_imu_weight(self.imu_weight)
 
 
 class HandForceObserver:
@@ -43,7 +49,8 @@ class HandForceObserver:
         self.palm_frame = PALM_FRAMES[hand]
         self.foot_mass = {side: mass_below_joint(model.urdf_path, frame) for side, frame in SENSOR_FRAMES.items()}
         self.force_filter = {side: LowPass(config.force_cutoff_hz, config.dt) for side in SENSOR_FRAMES}
-        self.cog = CogAcceleration(config.dt, config.imu_std, config.imu_jerk_std, config.kinematic_cutoff_hz)
+        self.cog = CogAcceleration(config.dt, config.imu_std, config.imu_jerk_std, config.kinematic_cutoff_hz,
+                                   config.imu_weight, config.fusion_window)
 
     def __call__(self, tick: SensorTick) -> np.ndarray:
         m = self.model

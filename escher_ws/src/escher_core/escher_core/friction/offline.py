@@ -1,14 +1,18 @@
 """Offline re-estimation of a recorded run: the live pipeline over a bag's sensor messages.
 
-The request and the start tick come from the recorded /friction_estimator/progress (or result)
-messages; the same TickAssembler, eq. 5.3 observer and Algorithm 1 then run over the recorded
-sensor ticks from that start tick on, so the offline estimate equals the live one.
+The request, the start tick and the observer settings (the CoG-acceleration fusion) come from the
+recorded /friction_estimator/progress (or result) messages; the same TickAssembler, eq. 5.3
+observer and Algorithm 1 then run over the recorded sensor ticks from that start tick on, so the
+offline estimate equals the live one.
 """
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Callable, Iterable
 
+from escher_core.friction.cog_acceleration import THESIS_IMU_WEIGHT, imu_weight_from_setting
+from escher_core.friction.observer import ObserverConfig
 from escher_core.friction.run import EstimationRequest, EstimationRun, result_summary
 from escher_core.friction.ticks import SENSOR_TOPICS, TickAssembler
 from escher_core.model.robot_model import RobotModel
@@ -22,8 +26,24 @@ class OfflineError(ValueError):
     """The bag does not hold what an offline estimate needs (says what is missing)."""
 
 
-def recorded_request(messages: Messages) -> tuple[EstimationRequest, float, object | None]:
-    """(request, start time s, the recorded live result message or None) of the first recorded run."""
+@dataclass(frozen=True)
+class RecordedRun:
+    """What a bag says about its first estimation run."""
+
+    request: EstimationRequest
+    start_time: float            # s, sim time of the run's first sensor tick
+    observer: ObserverConfig     # the live run's observer settings
+    live: object | None          # the recorded /friction_estimator/result message, if any
+
+
+def recorded_observer(first) -> ObserverConfig:
+    """The live run's observer settings from its first message. Bags recorded before the message
+    had imu_weight_setting come from estimators that used the thesis's equal fusion."""
+    return ObserverConfig(imu_weight=imu_weight_from_setting(getattr(first, "imu_weight_setting", THESIS_IMU_WEIGHT)))
+
+
+def recorded_run(messages: Messages) -> RecordedRun:
+    """The first recorded run in the /friction_estimator/progress and result messages."""
     first, result = None, None
     for topic, _, msg in messages:
         if topic not in ESTIMATE_TOPICS:
@@ -38,28 +58,36 @@ def recorded_request(messages: Messages) -> tuple[EstimationRequest, float, obje
     request = EstimationRequest(hand=first.hand, normal_force=first.f_n_desired, step=first.step,
                                 step_period=first.step_period, hold_time=first.hold_time,
                                 max_tangential_force=first.max_tangential_force, direction=first.direction)
-    return request, float(first.start_time), result
+    return RecordedRun(request, float(first.start_time), recorded_observer(first), result)
 
 
-def estimate_from_bag(open_messages: Callable[[tuple[str, ...]], Messages], model: RobotModel | None = None) -> dict:
-    """Re-run the recorded estimation. `open_messages(topics)` yields (topic, t_ns, msg) in log order.
-
-    Returns the result summary (the keys of the live result) plus `live_mu_s` when recorded.
-    """
-    request, t0, live = recorded_request(open_messages(ESTIMATE_TOPICS))
+def rerun(open_messages: Callable[[tuple[str, ...]], Messages], model: RobotModel | None = None,
+          observer: ObserverConfig | None = None) -> tuple[EstimationRun, RecordedRun]:
+    """Re-run the bag's first recorded estimation until Algorithm 1 ends; `open_messages(topics)`
+    yields (topic, t_ns, msg) in log order. `observer` replaces the recorded observer settings
+    (None: the recorded ones, so the result equals the live one)."""
+    recorded = recorded_run(open_messages(ESTIMATE_TOPICS))
+    t0 = recorded.start_time
     model = model or RobotModel()
     assembler = TickAssembler(model.joint_names)
-    run = EstimationRun(model, request, t0)
+    run = EstimationRun(model, recorded.request, t0, observer or recorded.observer)
     for topic, _, msg in open_messages(tuple(SENSOR_TOPICS)):
         for tick in assembler.add(topic, msg):
             if tick.t < t0 - 1e-10:
                 continue
-            out = run.step(tick)
+            run.step(tick)
             if run.result is not None:
-                summary = result_summary(run.result, t0)
-                summary.update(hand=request.hand, normal_force=request.normal_force, step=request.step,
-                               start_time=t0, live_mu_s=float(live.mu_s) if live is not None else math.nan)
-                del out
-                return summary
+                return run, recorded
     raise OfflineError(f"the bag ends before the recorded run (started at t = {t0:.3f} s) finished: "
                        "truncated recording")
+
+
+def estimate_from_bag(open_messages: Callable[[tuple[str, ...]], Messages], model: RobotModel | None = None) -> dict:
+    """Re-run the recorded estimation (`rerun`). Returns the result summary (the keys of the live
+    result) plus `live_mu_s` when recorded."""
+    run, recorded = rerun(open_messages, model)
+    request, live = recorded.request, recorded.live
+    summary = result_summary(run.result, recorded.start_time)
+    summary.update(hand=request.hand, normal_force=request.normal_force, step=request.step,
+                   start_time=recorded.start_time, live_mu_s=float(live.mu_s) if live is not None else math.nan)
+    return summary

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
@@ -119,6 +119,7 @@ class EstimationRun:
         self.request = request
         self.t0 = t0
         self.axis = DIRECTIONS[request.direction]
+        observer_config = replace(observer_config, fusion_window=request.average_window)
         self.observer = HandForceObserver(model, request.hand, observer_config)
         self.algorithm = FrictionApproximation(
             request.normal_force, request.step, period=request.step_period, hold_time=request.hold_time,
