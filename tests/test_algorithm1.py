@@ -230,3 +230,60 @@ def test_back_off_holds_the_force_measured_at_the_drop():
     assert seen[:5] == [1.0, 2.0, 3.0, 4.0, 5.0]
     assert seen[5:] == [3.2]               # held at the drop's measured force until the hold ends
     assert est.result.mu_s == pytest.approx(0.4) and est.result.slip_detected
+
+
+class RestickingPlant:
+    """Stick-slip contact that sticks again: it slides, reading mu_k F_N, once F_T,d exceeds
+    mu_s F_N, and sticks again (reading F_T,d) once F_T,d falls below mu_k F_N."""
+
+    def __init__(self, mu_s, mu_k, f_n):
+        self.mu_s, self.mu_k, self.f_n, self.sliding = mu_s, mu_k, f_n, False
+
+    def __call__(self, t, f_t_desired):
+        if not self.sliding and f_t_desired > self.mu_s * self.f_n:
+            self.sliding = True
+        elif self.sliding and f_t_desired < self.mu_k * self.f_n:
+            self.sliding = False
+        return (self.mu_k * self.f_n if self.sliding else f_t_desired), self.f_n
+
+
+def test_fine_step_refines_after_the_coarse_maximum():
+    """Table 5.1 I at k = 0.55 N (limit 1.80625 N): the coarse pass holds 1.65 N and slips at 2.2;
+    F_T,d = 0 for one period; the fine pass rises from 1.65 by 0.1: 1.75 holds, 1.85 slips.
+    7 periods for 1.75 N (-3.1 %), against 1.65 N (-8.7 %) coarse and 19 periods at k = 0.1."""
+    est = FrictionApproximation(5.0, 0.55, hold_time=0.0, fine_step=0.1)
+    res, setpoints = run_closed_loop(est, RestickingPlant(0.36125, 0.19125, 5.0))
+    per_period = [setpoints[int(i * RATE)] for i in range(7)]
+    assert per_period == pytest.approx([0.55, 1.10, 1.65, 2.20, 0.0, 1.75, 1.85])
+    assert res.slip_detected and res.reason == "slip"
+    assert res.f_t_max == pytest.approx(1.75) and res.mu_s == pytest.approx(0.35)
+    assert res.duration == pytest.approx(7.0)
+    assert [m.f_t_desired for m in res.measurements] == pytest.approx([0.55, 1.1, 1.65, 2.2, 1.75, 1.85])
+
+
+def test_fine_step_finds_the_static_limit_behind_a_kinetic_maximum():
+    """Table 5.1 III at k = 0.55 N: the coarse maximum is the kinetic reading 1.25005 N (error 16.7 %);
+    the fine pass starts there and holds 1.45005 N below the 1.501 N limit (error 3.4 %)."""
+    est = FrictionApproximation(5.0, 0.55, hold_time=0.0, fine_step=0.1)
+    res, _ = run_closed_loop(est, RestickingPlant(0.30020, 0.25001, 5.0))
+    assert res.f_t_max == pytest.approx(5 * 0.25001 + 0.2) and res.slip_detected
+    assert res.mu_s < 0.30020
+
+
+def test_fine_step_never_overestimates_and_resolves_to_the_fine_step():
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        mu_s = rng.uniform(0.2, 0.9)
+        mu_k = mu_s * rng.uniform(0.3, 0.95)
+        f_n, k = rng.uniform(2.0, 30.0), rng.uniform(0.3, 3.0)
+        fine = k * rng.uniform(0.05, 0.5)
+        est = FrictionApproximation(f_n, k, hold_time=0.0, back_off=bool(rng.integers(2)), fine_step=fine)
+        res, _ = run_closed_loop(est, RestickingPlant(mu_s, mu_k, f_n), t_end=2000.0)
+        assert res.slip_detected
+        assert mu_s * f_n - fine - 1e-9 <= res.f_t_max <= mu_s * f_n + 1e-9
+
+
+@pytest.mark.parametrize("fine", [0.55, 1.0, -0.1, 0.0, math.nan])
+def test_fine_step_must_be_positive_and_below_the_step(fine):
+    with pytest.raises(ValueError, match="fine_step"):
+        FrictionApproximation(5.0, 0.55, fine_step=fine)

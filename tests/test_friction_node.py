@@ -50,6 +50,9 @@ def request(**fields):
     ({"start_time": math.nan}, "start_time"),
     ({"start_time": -1.0}, "start_time"),
     ({"start_time": 1e-3}, "in the past"),   # the sim is seconds in: that tick is gone
+    ({"fine_step": 0.5}, "fine_step"),        # must be smaller than step (0.5)
+    ({"fine_step": -0.1}, "fine_step"),
+    ({"fine_step": math.nan}, "fine_step"),
     ({}, "not in contact"),     # valid values, but the motion manager is not in multi_contact
 ])
 def test_bad_request_is_refused_with_the_reason(graph, fields, reason):

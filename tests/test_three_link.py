@@ -78,6 +78,12 @@ def test_table_stick_limit_is_exact(table):
     (0.4, 0.2, 8.0, 0.5, {"period": 0.5}, 3.0, 3.5),
     # hold 2.5 s: max 1.8 N (under 2.0 N) at t = 6 s, slip at 7 s, the run ends at 6 + 2.5 s
     (0.4, 0.2, 5.0, 0.3, {"hold_time": 2.5}, 1.8, 8.5),
+    # coarse to fine, Table 5.1 I at k = 0.55 (-8.7 %): 1.65 N sticks, 2.2 N slips (t = 4 s); F_T,d = 0
+    # for [4, 5) s; from the measured 1.65 N by 0.1: 1.75 N sticks, 1.85 N slips at 7 s (-3.1 %)
+    (0.36125, 0.19125, 5.0, 0.55, {"fine_step": 0.1}, 1.75, 7.0),
+    # Table 5.1 III at k = 0.55 (-16.7 %): the coarse maximum is the kinetic 1.25005 N; the fine pass
+    # from it holds 1.35005 and 1.45005 N under the 1.501 N limit, 1.55005 N slips at 8 s (-3.4 %)
+    (0.30020, 0.25001, 5.0, 0.55, {"fine_step": 0.1}, 1.45005, 8.0),
 ])
 def test_other_cases_worked_by_hand(mu_s, mu_k, f_n, k, kwargs, f_max, duration):
     run = run_three_link(mu_s, mu_k, f_n, k, **kwargs)

@@ -58,6 +58,7 @@ def fill_estimate(msg: FrictionEstimate, run: EstimationRun, out: RunOutput, tic
     msg.slip_detected, msg.phase = p.slip_detected, p.phase
     msg.start_time, msg.step, msg.step_period = run.t0, r.step, r.step_period
     msg.hold_time, msg.max_tangential_force, msg.direction = r.hold_time, r.max_tangential_force, r.direction
+    msg.fine_step = r.fine_step
     msg.ticks, msg.dropped_ticks = ticks, dropped
     setting = run.observer.cog.fixed_weight
     msg.imu_weight_setting = MEASURED_IMU_WEIGHT if setting is None else float(setting)

@@ -28,6 +28,7 @@ float64 step_period    # s
 float64 hold_time      # s
 float64 max_tangential_force   # N
 string direction
+float64 fine_step              # N, 0 = one pass (thesis Algorithm 1); else the coarse-to-fine second pass
 # the CoG-acceleration fusion of eq. 5.3 (thesis 5.4.1), so that a recorded run is re-estimated alike
 float64 imu_weight_setting     # the estimator's imu_weight parameter: -1 = measured in the calibration, else fixed in [0, 1]
 float64[3] imu_weight          # the IMU's weight per world axis in use (0.5, the thesis's, until a measurement ends)

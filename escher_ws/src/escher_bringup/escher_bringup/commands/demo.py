@@ -78,7 +78,8 @@ def run(args: argparse.Namespace) -> int:
                 truth = [(t - t0, axis[0] * fx + axis[1] * fy, fz) for t, fx, fy, fz in client.true_hand
                          if t0 <= t <= t0 + records[-1]["elapsed"]]
                 plot_run(records, args.plot, mu_s_true=args.mu_s, truth=truth,
-                         title=f"ESCHER friction estimate: F_N,d {args.normal_force} N, k {args.step} N")
+                         title=f"ESCHER friction estimate: F_N,d {args.normal_force} N, k {args.step} N"
+                         + (f", fine step {args.fine_step} N" if args.fine_step else ""))
                 say(f"plot: {args.plot}")
             client.set_contact("right", False)
             client.wait_sim(1.5)
@@ -93,6 +94,7 @@ def run(args: argparse.Namespace) -> int:
         "f_t_max": float(response.f_t_max), "f_n_at_max": float(response.f_n_at_max),
         "duration_s": float(response.duration), "controller_mu_before": mu_before,
         "controller_mu_after": mu_after, "normal_force": args.normal_force, "step": args.step,
+        "fine_step": args.fine_step,
         "fell": fell, "wall_time_s": time.monotonic() - wall0, "message": response.message,
         "plot": args.plot, "bag": args.record,
     }

@@ -24,6 +24,9 @@ def add_estimate_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--start-time", type=finite_nonnegative("--start-time"), default=0.0,
                    help="s of sim time to start at (default 0: the next sensor tick); on a replay, the "
                         "recorded run's start_time (escher bag estimate --json prints it)")
+    p.add_argument("--fine-step", type=finite_nonnegative("--fine-step"), default=0.0,
+                   help="N: 0 = one pass (thesis, default); else, after the coarse maximum, F_T,d = 0 for a "
+                        "period and a second pass from F_T,max in these steps (must be < --step)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -32,7 +35,7 @@ def estimate_request(args: argparse.Namespace):
     return EstimateFriction.Request(hand=args.hand, normal_force=args.normal_force, step=args.step,
                                     step_period=args.period, hold_time=args.hold_time,
                                     max_tangential_force=args.max_tangential_force, direction=args.direction,
-                                    start_time=args.start_time)
+                                    start_time=args.start_time, fine_step=args.fine_step)
 
 
 def print_progress(msg) -> None:

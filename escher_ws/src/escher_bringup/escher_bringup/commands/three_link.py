@@ -35,6 +35,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="s the maximum must stay highest (default 0: stop at the first drop)")
     p.add_argument("--timeout", type=finite_positive("--timeout"), default=None,
                    help="s of Algorithm 1 time before giving up (default 600)")
+    p.add_argument("--fine-step", type=finite_positive("--fine-step"), default=None,
+                   help="N: after the coarse maximum, F_T,d = 0 for a period and a second pass from "
+                        "F_T,max in these steps (< --step; default: one pass, the thesis's)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="PNG", help="write a figure like thesis Figures 5.4-5.6")
     p.set_defaults(func=run, _parser=p)
@@ -48,7 +51,7 @@ def _check(args: argparse.Namespace) -> None:
         if not os.path.isdir(folder):
             p.error(f"argument --plot: folder {folder} does not exist")
     if args.table:
-        given = [f"--{n.replace('_', '-')}" for n in ("mu_s", "mu_k", "normal_force", "step")
+        given = [f"--{n.replace('_', '-')}" for n in ("mu_s", "mu_k", "normal_force", "step", "fine_step")
                  if getattr(args, n) is not None]
         if given:
             p.error(f"--table runs the thesis cases; do not combine it with {', '.join(given)}")
@@ -68,7 +71,7 @@ def _clean(d: dict) -> dict:
 def _run_one(args) -> int:
     from escher_core.three_link import run_three_link
     run = run_three_link(args.mu_s, args.mu_k, args.normal_force, args.step, period=args.period,
-                         hold_time=args.hold_time, timeout=args.timeout)
+                         hold_time=args.hold_time, timeout=args.timeout, fine_step=args.fine_step)
     s = run.summary()
     if args.plot:
         from escher_core.three_link.plot import plot_run

@@ -28,6 +28,16 @@ Protocol (thesis 5.3: "increased over a 1 second period and measured at the end 
 - other ends: the next setpoint would exceed max_tangential_force ("max_tangential_force"), t - t0
   reaches timeout ("timeout"), or a measured F_N <= 0 ("lost_contact"); then, unless a drop had been
   measured (slip_detected), mu_s (if any maximum was measured) is only a lower bound.
+
+Beyond the thesis, `fine_step` (coarse to fine; the thesis trades accuracy for time through k alone,
+5.3: "small k values have a longer execution time"): once the coarse pass's maximum is confirmed,
+F_T,d goes to 0 for one period, so that a sliding contact stops and sticks again, and a second pass
+starts at the coarse maximum F_T,max (the measured force, which the contact held) plus fine_step
+and rises by fine_step; its measurements are compared with the coarse maximum, so the first fine
+reading that does not rise above the highest one so far is the drop. mu_s then has the resolution
+of fine_step, after far fewer periods than a single pass at k = fine_step; and where the coarse
+maximum was a kinetic reading (mu_k F_N above the last multiple of k that stuck, Table 5.1 III),
+the fine pass starts below the static limit and finds it.
 """
 from __future__ import annotations
 
@@ -89,12 +99,14 @@ class FrictionApproximation:
     thesis's rule, the increments go on while hold_time runs; True: after a drop the setpoint goes
     back to the one at which the maximum was measured, so a robot's hand is not driven further into
     sliding while the maximum is confirmed: it holds the tangential force measured at the drop,
-    about the kinetic friction force, so a sliding contact is not accelerated further). Bad values
-    raise ValueError naming the argument."""
+    about the kinetic friction force, so a sliding contact is not accelerated further), fine_step
+    (optional, 0 < fine_step < step, N: the coarse-to-fine second pass of the module docstring).
+    Bad values raise ValueError naming the argument."""
 
     def __init__(self, normal_force: float, step: float, period: float = 1.0,
                  hold_time: float = 0.0, max_tangential_force: float | None = None,
-                 timeout: float | None = None, t0: float = 0.0, back_off: bool = False) -> None:
+                 timeout: float | None = None, t0: float = 0.0, back_off: bool = False,
+                 fine_step: float | None = None) -> None:
         self.normal_force = _number("normal_force", normal_force, positive=True)
         self.step = _number("step", step, positive=True)
         self.period = _number("period", period, positive=True)
@@ -107,7 +119,15 @@ class FrictionApproximation:
             raise ValueError(f"step ({self.step}) must not exceed max_tangential_force "
                              f"({self.max_tangential_force})")
         self.back_off = bool(back_off)
-        self._increments = 1          # F_T,d = increments * k
+        self.fine_step = _number("fine_step", fine_step, positive=True, optional=True)
+        if self.fine_step is not None and self.fine_step >= self.step:
+            raise ValueError(f"fine_step ({self.fine_step}) must be smaller than step ({self.step})")
+        self._increments = 1          # F_T,d = base + increments * k
+        self._base = 0.0              # N, the pass's starting setpoint (the fine pass: F_T,max)
+        self._k = self.step           # N, the pass's increment
+        self._fine = False            # the fine pass (or the release before it) has begun
+        self._releasing = False       # F_T,d = 0 until the fine pass starts at _pass_t0
+        self._pass_t0 = self.t0       # s, start of the pass's period 1
         self._hold_setpoint: float | None = None   # back_off: F_T,d held after a drop (N)
         self._period_index = 1        # the period whose end is awaited
         self._f_t_max = 0.0           # line 2: F_T,max = 0
@@ -124,7 +144,17 @@ class FrictionApproximation:
         """F_T,d (N): the tangential force to apply now."""
         if self._hold_setpoint is not None:
             return self._hold_setpoint
-        return self._increments * self.step
+        return self._nominal_setpoint
+
+    @property
+    def _nominal_setpoint(self) -> float:
+        """line 4 (the pass's staircase): base + increments * k (N)."""
+        return self._base + self._increments * self._k
+
+    @property
+    def releasing(self) -> bool:
+        """F_T,d is 0 between the coarse and the fine pass (fine_step)."""
+        return self._releasing
 
     @property
     def running_max(self) -> tuple[float, float, float]:
@@ -169,11 +199,16 @@ class FrictionApproximation:
         self._t_last = t
         if t < self.t0 - TIME_EPS:
             return False
-        if t >= self.t0 + self._period_index * self.period - TIME_EPS:
+        if self._releasing and t >= self._pass_t0 - TIME_EPS:
+            self._releasing, self._hold_setpoint = False, None      # the fine pass begins
+        if not self._releasing and t >= self._pass_t0 + self._period_index * self.period - TIME_EPS:
             self._measure(t, f_t, f_n)
         if self._result is None and self._slip_pending and \
                 t - self._t_max >= self.hold_time - TIME_EPS:
-            self._finish(t, "slip")
+            if self.fine_step is not None and not self._fine:
+                self._start_release(t)
+            else:
+                self._finish(t, "slip")
         if self._result is None and self.timeout is not None and \
                 t - self.t0 >= self.timeout - TIME_EPS:
             self._finish(t, "timeout")
@@ -187,6 +222,13 @@ class FrictionApproximation:
         if self._result is None:
             self._finish(t, reason)
         return self._result
+
+    def _start_release(self, t: float) -> None:
+        """The coarse maximum is confirmed: F_T,d = 0 for one period, then the fine pass."""
+        self._fine, self._releasing, self._slip_pending = True, True, False
+        self._hold_setpoint = 0.0
+        self._pass_t0, self._period_index = t + self.period, 1
+        self._base, self._k, self._increments = max(0.0, self._f_t_max), self.fine_step, 1
 
     def _measure(self, t: float, f_t: float, f_n: float) -> None:
         self._measurements.append(Measurement(t, self.setpoint, f_t, f_n))
@@ -204,11 +246,11 @@ class FrictionApproximation:
                 self._f_t_max, self._f_n_at_max, self._t_max = 0.0, f_n, self.t0
             self._slip_pending = True
         if self._slip_pending and t - self._t_max >= self.hold_time - TIME_EPS:
-            return                              # update() ends the run ("slip")
+            return                              # update() ends the run ("slip") or the pass
         if self._slip_pending and self.back_off:   # confirm the max without pushing on
-            self._hold_setpoint = max(0.0, min(f_t, self._increments * self.step))
+            self._hold_setpoint = max(0.0, min(f_t, self._nominal_setpoint))
             return
-        nxt = (self._increments + 1) * self.step   # line 4: F_T,d += k
+        nxt = self._base + (self._increments + 1) * self._k   # line 4: F_T,d += k
         if self.max_tangential_force is not None and \
                 nxt > self.max_tangential_force * (1.0 + 1e-12):
             if not self._slip_pending:          # a drop seen: hold F_T,d while hold_time runs

@@ -57,7 +57,8 @@ def recorded_run(messages: Messages) -> RecordedRun:
                            "record an estimation run (escher launch --record PATH, then escher estimate)")
     request = EstimationRequest(hand=first.hand, normal_force=first.f_n_desired, step=first.step,
                                 step_period=first.step_period, hold_time=first.hold_time,
-                                max_tangential_force=first.max_tangential_force, direction=first.direction)
+                                max_tangential_force=first.max_tangential_force, direction=first.direction,
+                                fine_step=getattr(first, "fine_step", 0.0))
     return RecordedRun(request, float(first.start_time), recorded_observer(first), result)
 
 

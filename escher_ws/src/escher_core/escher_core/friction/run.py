@@ -40,6 +40,7 @@ class EstimationRequest:
     average_window: float = 0.25        # s: Algorithm 1 reads the mean force over this window
     calibration_time: float = 1.0       # s at F_T,d = 0 first, to estimate the IMU bias
     start_time: float = 0.0             # s of sim time: 0 = the next tick, else the first tick at or after it
+    fine_step: float = 0.0              # N: 0 = one pass (thesis); else the coarse-to-fine second pass
 
     @classmethod
     def from_service(cls, request, defaults: "EstimationRequest") -> "EstimationRequest":
@@ -54,7 +55,7 @@ class EstimationRequest:
                    direction=request.direction or defaults.direction, timeout=defaults.timeout,
                    ramp_down_time=defaults.ramp_down_time, back_off=defaults.back_off,
                    average_window=defaults.average_window, calibration_time=defaults.calibration_time,
-                   start_time=request.start_time)
+                   start_time=request.start_time, fine_step=request.fine_step)
 
     def validate(self) -> str:
         """'' when the request is acceptable, else what is wrong and what is accepted."""
@@ -77,6 +78,9 @@ class EstimationRequest:
         if not math.isfinite(self.start_time) or self.start_time < 0:
             return (f"start_time = {self.start_time} s is not accepted: 0 (the next sensor tick) or the "
                     "sim time of the tick to start at (> 0)")
+        if not math.isfinite(self.fine_step) or not 0 <= self.fine_step < self.step:
+            return (f"fine_step = {self.fine_step} N is not accepted: 0 (one pass, the thesis's) or "
+                    f"> 0 and smaller than step ({self.step} N)")
         if self.direction not in DIRECTIONS:
             return f"unknown direction '{self.direction}' (accepted: {', '.join(DIRECTIONS)})"
         return ""
@@ -96,7 +100,7 @@ class Progress:
     f_n_at_max: float
     t_max: float
     slip_detected: bool
-    phase: str                       # "estimating", "ramp_down", "done"
+    phase: str                       # "calibrating", "estimating", "releasing" (fine_step), "ramp_down", "done"
 
 
 @dataclass
@@ -124,7 +128,8 @@ class EstimationRun:
         self.algorithm = FrictionApproximation(
             request.normal_force, request.step, period=request.step_period, hold_time=request.hold_time,
             max_tangential_force=request.max_tangential_force, timeout=request.timeout,
-            t0=t0 + request.calibration_time, back_off=request.back_off)
+            t0=t0 + request.calibration_time, back_off=request.back_off,
+            fine_step=request.fine_step or None)
         self.t_calibrated = t0 + request.calibration_time
         if request.calibration_time > 0:
             self.observer.cog.start_calibration()
@@ -157,7 +162,7 @@ class EstimationRun:
             if self.result is None and alg.update(tick.t, f_t, f_n):
                 self.result, self.t_end, self.f_t_at_end = alg.result, tick.t, alg.setpoint
             if self.result is None:
-                phase, f_t_d = "estimating", alg.setpoint
+                phase, f_t_d = ("releasing" if alg.releasing else "estimating"), alg.setpoint
             else:                                  # bring F_T back to 0
                 fraction = (tick.t - self.t_end) / max(self.request.ramp_down_time, 1e-9)
                 phase = "ramp_down" if fraction < 1.0 else "done"

@@ -83,16 +83,17 @@ class ThreeLinkRun:
 
 def run_three_link(mu_s: float, mu_k: float, normal_force: float, step: float,
                    period: float = 1.0, hold_time: float = 0.0, timeout: float | None = None,
-                   physics_rate: float = 1000.0) -> ThreeLinkRun:
+                   physics_rate: float = 1000.0, fine_step: float | None = None) -> ThreeLinkRun:
     """Simulate one Algorithm 1 run on the wall (SI units). Bad arguments raise ValueError naming
-    the argument (mu_s > 0, 0 <= mu_k <= mu_s, normal_force > 0, step > 0, period > 0)."""
+    the argument (mu_s > 0, 0 <= mu_k <= mu_s, normal_force > 0, step > 0, period > 0,
+    0 < fine_step < step: the coarse-to-fine second pass, escher_core.estimation.algorithm1)."""
     mu_s = _coefficient("mu_s", mu_s, positive=True)
     mu_k = _coefficient("mu_k", mu_k, positive=False)
     if mu_k > mu_s:
         raise ValueError(f"mu_k ({mu_k}) must not exceed mu_s ({mu_s})")
     est = FrictionApproximation(normal_force, step, period=period, hold_time=hold_time,
                                 timeout=DEFAULT_TIMEOUT if timeout is None else timeout,
-                                t0=PRELOAD)
+                                t0=PRELOAD, fine_step=fine_step)
     wall_start = time.perf_counter()
     model = ThreeLinkModel()
     with ThreeLinkWorld(mu_s, mu_k, physics_rate=physics_rate) as world:
