@@ -287,3 +287,19 @@ def test_fine_step_never_overestimates_and_resolves_to_the_fine_step():
 def test_fine_step_must_be_positive_and_below_the_step(fine):
     with pytest.raises(ValueError, match="fine_step"):
         FrictionApproximation(5.0, 0.55, fine_step=fine)
+
+
+def test_fine_pass_is_skipped_when_it_would_pass_the_force_limit():
+    """A force sensor reading 0.6 N high: the coarse maximum reads 2.25 N (setpoint 1.65 N), 2.2 N
+    slips. A fine pass would start at 2.35 N, above max_tangential_force 2.3 N, so the run ends on
+    the coarse result (the limit is a safety bound)."""
+    plant = RestickingPlant(0.36125, 0.19125, 5.0)
+
+    def biased(t, f_t_desired):
+        f_t, f_n = plant(t, f_t_desired)
+        return f_t + 0.6, f_n
+
+    est = FrictionApproximation(5.0, 0.55, hold_time=0.0, fine_step=0.1, max_tangential_force=2.3)
+    res, setpoints = run_closed_loop(est, biased)
+    assert max(setpoints) <= 2.3 and res.f_t_max == pytest.approx(2.25)
+    assert res.reason == "slip" and res.slip_detected and res.duration == pytest.approx(4.0)

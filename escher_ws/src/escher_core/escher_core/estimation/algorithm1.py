@@ -205,7 +205,7 @@ class FrictionApproximation:
             self._measure(t, f_t, f_n)
         if self._result is None and self._slip_pending and \
                 t - self._t_max >= self.hold_time - TIME_EPS:
-            if self.fine_step is not None and not self._fine:
+            if self._fine_pass_fits():
                 self._start_release(t)
             else:
                 self._finish(t, "slip")
@@ -222,6 +222,13 @@ class FrictionApproximation:
         if self._result is None:
             self._finish(t, reason)
         return self._result
+
+    def _fine_pass_fits(self) -> bool:
+        """A fine pass is asked for, not run yet, and its first setpoint is within max_tangential_force."""
+        if self.fine_step is None or self._fine:
+            return False
+        first = max(0.0, self._f_t_max) + self.fine_step
+        return self.max_tangential_force is None or first <= self.max_tangential_force * (1.0 + 1e-12)
 
     def _start_release(self, t: float) -> None:
         """The coarse maximum is confirmed: F_T,d = 0 for one period, then the fine pass."""
