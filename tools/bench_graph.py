@@ -40,7 +40,7 @@ class SimClock:
         sub = node.create_subscription(Clock, "/clock", lambda _m: None,
                                        QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE),
                                        callback_group=TakenByCaller())
-        self.intake = IntakeThread(node, [sub], self.on_clock, lambda err: print(f"clock intake: {err}"))
+        self.intake = IntakeThread(node, [sub], self.on_clock, name="clock intake")
         self.intake.start()
 
     def on_clock(self, _topic: str, msg: Clock) -> None:

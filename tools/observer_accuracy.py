@@ -56,15 +56,9 @@ def main(argv: list[str] | None = None) -> int:
     model = RobotModel()
     try:
         with BagReader(args.bag) as reader:
-            recorded = set(reader.info().topics)
-
-            def open_messages(topics):
-                present = [t for t in topics if t in recorded]
-                return reader.messages(present) if present else iter(())
-
             for setting in args.imu_weight:
                 config = ObserverConfig(imu_weight=imu_weight_from_setting(setting))
-                run, rec = rerun(open_messages, model, config)
+                run, rec = rerun(reader.messages_present, model, config)
                 e = errors(run, ground_truth(reader, rec.request.hand))
                 rms, worst = np.sqrt((e ** 2).mean(axis=0)), np.abs(e).max(axis=0)
                 weight = ", ".join(f"{w:.3f}" for w in run.observer.cog.imu_weight)

@@ -89,8 +89,8 @@ class MomentumControllerNode(Node):
                 self.create_subscription(HandWrenchSetpoint, "/friction_estimator/hand_wrench", taken_by_intake,
                                          RELIABLE, callback_group=direct)]
         locked = functools.partial(serialized, self.lock)
-        self.intake = IntakeThread(self, fast, locked(self.on_fast_message), self.on_intake_error,
-                                   name="controller_tick")
+        self.intake = IntakeThread(self, fast, locked(self.on_fast_message), name="controller tick",
+                                   consequence="no more commands (the comms manager falls back to joint hold)")
         self.create_subscription(ContactSet, "/motion_manager/contact_set", locked(self.on_contact_set), LATCHED)
         self.create_subscription(Bool, "/motion_manager/controller_active", locked(self.on_mm_active), LATCHED)
         self.create_subscription(ContactSet, "/motion_manager/hand_task_weights", locked(self.on_task_weights),
@@ -142,11 +142,6 @@ class MomentumControllerNode(Node):
             if msg is None:
                 return
             self.on_odom(msg)
-
-    def on_intake_error(self, err: BaseException) -> None:
-        if rclpy.ok():  # else the context went down under the intake thread: shutting down anyway
-            self.get_logger().error(f"controller tick thread stopped: {type(err).__name__}: {err}; "
-                                    "no more commands (the comms manager falls back to joint hold)")
 
     def on_odom(self, msg: Odometry) -> None:
         self.odom = msg

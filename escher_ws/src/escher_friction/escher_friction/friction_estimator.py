@@ -90,9 +90,9 @@ class FrictionEstimator(Node):
         # a sample DDS lost is resent by reliable repair, which can take a writer heartbeat period
         self.declare_parameter("tick_horizon", 2.0)
         horizon = float(self.get_parameter("tick_horizon").value)
-        self.imu_weight = imu_weight_from_setting(float(self.get_parameter("imu_weight").value))
         if not horizon > 0:
             raise ValueError(f"tick_horizon must be > 0 s, got {horizon}")
+        self.imu_weight = imu_weight_from_setting(float(self.get_parameter("imu_weight").value))
         self.model = RobotModel()
         self.assembler = TickAssembler(self.model.joint_names, horizon_ns=int(horizon * 1e9))
         self.lock = threading.Lock()
@@ -118,7 +118,7 @@ class FrictionEstimator(Node):
         subs.append(self.create_subscription(MotionState, STATE_TOPIC, taken_by_intake, LATCHED,
                                              callback_group=direct))
         # while no request is served the sensors are taken serialized: only their stamps are read
-        self.intake = IntakeThread(self, subs, self.on_message, self.on_intake_error, name="sensor_intake",
+        self.intake = IntakeThread(self, subs, self.on_message, self.on_intake_error, name="sensor intake",
                                    raw=lambda topic: topic != STATE_TOPIC and not self.busy)
         self.newest_raw_ns = -1    # newest stamp taken serialized: ticks up to it are incomplete
         self.pub_setpoint = self.create_publisher(HandWrenchSetpoint, "~/hand_wrench", 10)
@@ -166,8 +166,6 @@ class FrictionEstimator(Node):
                 f"multi_contact with that hand in contact, it is in '{state}'")
 
     def on_intake_error(self, err: BaseException) -> None:
-        if rclpy.ok():  # else the context went down under the intake thread: shutting down anyway
-            self.get_logger().error(f"sensor intake stopped: {type(err).__name__}: {err}")
         with self.lock:
             self.abort_reason = self.abort_reason or f"sensor intake failed: {type(err).__name__}: {err}"
             if self.running():

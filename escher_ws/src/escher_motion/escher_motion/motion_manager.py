@@ -85,8 +85,9 @@ class MotionManagerNode(Node):
                                             callback_group=direct),
                    self.create_subscription(Odometry, "/pelvis/odom", taken_by_intake, SENSOR_QOS,
                                             callback_group=direct)]
-        self.intake = IntakeThread(self, sensors, serialized(self.lock, self.on_sensor), self.on_intake_error,
-                                   name="motion_tick", raw=lambda _topic: True)
+        self.intake = IntakeThread(self, sensors, serialized(self.lock, self.on_sensor),
+                                   name="motion manager tick", raw=lambda _topic: True,
+                                   consequence="the state machines no longer see the robot")
         self.create_service(SetBehavior, "~/set_behavior", serialized(self.lock, self.on_set_behavior))
         self.create_service(SetContact, "~/set_contact", serialized(self.lock, self.on_set_contact))
         self.create_service(SetBool, "~/suspend_slip_safeguard", serialized(self.lock, self.on_suspend))
@@ -130,11 +131,6 @@ class MotionManagerNode(Node):
     def due(self, t: float) -> bool:
         """Whether a tick at sim time t (s) is due: update_period after the last one (or time went back)."""
         return self.last_tick is None or not 0.0 <= t - self.last_tick < self.update_period - 1e-9
-
-    def on_intake_error(self, err: BaseException) -> None:
-        if rclpy.ok():  # else the context went down under the intake thread: shutting down anyway
-            self.get_logger().error(f"motion manager tick thread stopped: {type(err).__name__}: {err}; "
-                                    "the state machines no longer see the robot")
 
     def on_odom(self, msg: Odometry) -> None:
         self.odom = msg

@@ -13,6 +13,7 @@ import contextlib
 import threading
 from collections.abc import Callable, Sequence
 
+import rclpy
 from rclpy.callback_groups import CallbackGroup
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
@@ -88,14 +89,17 @@ class IntakeThread:
 
     The topics are taken in turn, one message each per round, so that messages of the same
     instant from different topics reach `handle` close together even when a backlog has built up.
-    An exception in `handle` is reported through `on_error(exc)` and stops the thread.
-    `raw(topic)`, if given, is asked before each take: True hands `handle` the serialized bytes.
+    An exception in `handle` stops the thread: it is logged as "`name` stopped: ...; `consequence`"
+    (unless rclpy is already shut down, which is how a shutdown ends a wait) and passed to
+    `on_error(exc)` if given. `raw(topic)`, if given, is asked before each take: True hands
+    `handle` the serialized bytes.
     """
 
     def __init__(self, node: Node, subscriptions: Sequence, handle: Callable[[str, object], None],
-                 on_error: Callable[[BaseException], None], name: str = "intake",
-                 raw: Callable[[str], bool] | None = None) -> None:
+                 on_error: Callable[[BaseException], None] | None = None, name: str = "intake",
+                 raw: Callable[[str], bool] | None = None, consequence: str = "") -> None:
         self.subscriptions = list(subscriptions)
+        self.node, self.name, self.consequence = node, name, consequence
         self.handle, self.on_error = handle, on_error
         self.raw = raw or (lambda _topic: False)
         self.waiter = ReadyWaiter(node, subscriptions=self.subscriptions)
@@ -124,5 +128,9 @@ class IntakeThread:
                             pending.remove(sub)
                             continue
                         self.handle(sub.topic_name, msg)
-        except BaseException as err:  # noqa: BLE001 - the owner decides (log, abort the run)
-            self.on_error(err)
+        except BaseException as err:  # noqa: BLE001 - logged here; the owner decides the rest
+            if rclpy.ok():
+                self.node.get_logger().error(f"{self.name} stopped: {type(err).__name__}: {err}"
+                                             + (f"; {self.consequence}" if self.consequence else ""))
+            if self.on_error is not None:
+                self.on_error(err)

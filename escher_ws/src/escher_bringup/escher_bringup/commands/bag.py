@@ -175,15 +175,8 @@ def run_estimate(args: argparse.Namespace) -> int:
         return EXIT_NO_ESTIMATOR
     from escher_core.bag import BagReader
     with BagReader(args.path) as reader:
-        recorded = set(reader.info().topics)
-
-        def open_messages(topics):
-            """(topic, log time ns, message) of those topics the bag has, in log-time order."""
-            present = [t for t in topics if t in recorded]
-            return reader.messages(present) if present else iter(())
-
         try:
-            result = _as_dict(estimate_from_bag(open_messages))
+            result = _as_dict(estimate_from_bag(reader.messages_present))
         except ValueError as err:  # OfflineError: the bag lacks what the estimate needs
             print(f"escher bag estimate: error: bag {reader.path}: {err}", file=sys.stderr)
             return EXIT_BAG_ERROR

@@ -182,6 +182,12 @@ class BagReader:
         pattern matches nothing."""
         return [c.topic for c in self._select(patterns)]
 
+    def messages_present(self, topics: Iterable[str]) -> Iterator[tuple[str, int, object]]:
+        """messages() of those of `topics` (exact names) the bag has; none if it has none of them.
+        The offline estimator's `open_messages` (escher_core.friction.offline)."""
+        present = [t for t in topics if t in self._by_topic]
+        return self.messages(present) if present else iter(())
+
     def _select(self, topics: Iterable[str] | None) -> list[Connection]:
         if topics is None:
             return list(self._by_topic.values())

@@ -39,7 +39,8 @@ class RecordedRun:
 def recorded_observer(first) -> ObserverConfig:
     """The live run's observer settings from its first message. Bags recorded before the message
     had imu_weight_setting come from estimators that used the thesis's equal fusion."""
-    return ObserverConfig(imu_weight=imu_weight_from_setting(getattr(first, "imu_weight_setting", THESIS_IMU_WEIGHT)))
+    setting = getattr(first, "imu_weight_setting", THESIS_IMU_WEIGHT)
+    return ObserverConfig(imu_weight=imu_weight_from_setting(setting))
 
 
 def recorded_run(messages: Messages) -> RecordedRun:
