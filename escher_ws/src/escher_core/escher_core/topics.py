@@ -1,0 +1,86 @@
+"""Every topic and service name of the graph, written once (design.md, "Graph").
+
+Names are relative (no leading slash), so a whole graph runs under a namespace: a node in `/r1`
+resolves "joint_states" to "/r1/joint_states". A node's own topics are under its node name
+("motion_manager/state" is the motion manager's private "~/state"); other nodes, the client, the
+bag tools and the tests use the same constant. `/clock` is absolute, as rclpy's time source is.
+
+Bags store resolved (absolute) names: `absolute(JOINT_STATES)` is "/joint_states".
+"""
+from __future__ import annotations
+
+# node names
+COMMS_MANAGER = "comms_manager"
+MOMENTUM_CONTROLLER = "momentum_controller"
+MOTION_MANAGER = "motion_manager"
+FRICTION_ESTIMATOR = "friction_estimator"
+STATE_ESTIMATOR = "state_estimator"
+BAG_RECORDER = "bag_recorder"
+BAG_PLAYER = "bag_player"
+
+CLOCK = "/clock"
+
+# sensors (comms manager: what ESCHER's hardware publishes)
+JOINT_STATES = "joint_states"
+ANKLE_FT = {"left_foot": "left_ankle_ft/wrench", "right_foot": "right_ankle_ft/wrench"}
+LEFT_ANKLE_FT = ANKLE_FT["left_foot"]
+RIGHT_ANKLE_FT = ANKLE_FT["right_foot"]
+IMU = "pelvis_imu/imu"
+# the floating-base estimate
+ODOMETRY = "pelvis/odom"
+
+# comms manager
+EFFORT_COMMANDS = f"{COMMS_MANAGER}/effort_commands"
+APPLY_WRENCH = f"{COMMS_MANAGER}/apply_wrench"
+SET_JOINT_HOLD = f"{COMMS_MANAGER}/set_joint_hold"
+
+# ground truth: tests, plots and a command's own report only; no node may subscribe
+GROUND_TRUTH = "ground_truth"
+GROUND_TRUTH_COM = f"{GROUND_TRUTH}/com"
+
+
+def ground_truth_hand(hand: str, quantity: str) -> str:
+    """"ground_truth/<hand>/<quantity>" (quantity: wrench, slip_velocity, sliding)."""
+    return f"{GROUND_TRUTH}/{hand}/{quantity}"
+
+
+# motion manager
+MOTION_STATE = f"{MOTION_MANAGER}/state"
+SET_BEHAVIOR = f"{MOTION_MANAGER}/set_behavior"
+SET_CONTACT = f"{MOTION_MANAGER}/set_contact"
+CONTACT_SET = f"{MOTION_MANAGER}/contact_set"
+MOTION_HAND_WRENCH = f"{MOTION_MANAGER}/hand_wrench"
+HAND_TASK_WEIGHTS = f"{MOTION_MANAGER}/hand_task_weights"
+CONTROLLER_ACTIVE = f"{MOTION_MANAGER}/controller_active"
+SUSPEND_SLIP_SAFEGUARD = f"{MOTION_MANAGER}/suspend_slip_safeguard"
+
+# momentum controller
+CONTROLLER_STATUS = f"{MOMENTUM_CONTROLLER}/status"
+POSTURE_TARGET = f"{MOMENTUM_CONTROLLER}/posture_target"
+COM_TARGET = f"{MOMENTUM_CONTROLLER}/com_target"
+
+# friction estimator
+ESTIMATE = f"{FRICTION_ESTIMATOR}/estimate"
+ESTIMATOR_HAND_WRENCH = f"{FRICTION_ESTIMATOR}/hand_wrench"
+ESTIMATE_PROGRESS = f"{FRICTION_ESTIMATOR}/progress"
+ESTIMATE_RESULT = f"{FRICTION_ESTIMATOR}/result"
+
+# the sensor topics every estimator of the robot's state reads (the friction estimator's tick)
+SENSORS = (JOINT_STATES, ODOMETRY, LEFT_ANKLE_FT, RIGHT_ANKLE_FT, IMU)
+
+
+def private(node: str, name: str) -> str:
+    """The node-relative form of a node's own name: private(MOTION_MANAGER, MOTION_STATE) is
+    "~/state" (what the owning node passes to rclpy)."""
+    prefix = node + "/"
+    if not name.startswith(prefix):
+        raise ValueError(f"{name!r} is not a name of node {node!r}")
+    return "~/" + name[len(prefix):]
+
+
+def absolute(name: str, namespace: str = "") -> str:
+    """The resolved name of a relative one in `namespace` ("" or "/r1"): how a bag stores it."""
+    if name.startswith("/"):
+        return name
+    ns = namespace.rstrip("/")
+    return f"{ns}/{name}" if ns else f"/{name}"
