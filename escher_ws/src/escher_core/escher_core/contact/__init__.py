@@ -1,6 +1,7 @@
 """Contact modelling shared by controller, estimator and support-region code."""
 from escher_core.contact.pyramid import (
     N_BASIS,
+    PYRAMIDS,
     contact_wrench_matrix,
     point_forces,
     pyramid_basis,
@@ -10,6 +11,7 @@ from escher_core.contact.pyramid import (
 
 __all__ = [
     "N_BASIS",
+    "PYRAMIDS",
     "contact_wrench_matrix",
     "point_forces",
     "pyramid_basis",

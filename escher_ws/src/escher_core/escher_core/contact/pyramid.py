@@ -11,6 +11,10 @@ on the cone |f_t| = mu f_n, so any rho >= 0 gives a force inside the cone (inner
 largest tangential force the pyramid allows in the worst direction (along x or y) is
 mu/sqrt(2) * f_n.
 
+The outer pyramid |f_x|, |f_y| <= mu f_n (circumscribing the cone; TSID's convention) is an
+option of the support-region code (`pyramid="outer"`): its edges are the inner pyramid's at
+mu * sqrt(2), so it admits up to sqrt(2) times the cone's tangential force along the diagonals.
+
 A contact (a sole or a palm pad) has n_points corner points; its rho vector is ordered point by
 point, 4 entries per point: rho = [rho_p0_m0..m3, rho_p1_m0..m3, ...].
 """
@@ -19,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 N_BASIS = 4
+PYRAMIDS: tuple[str, ...] = ("inner", "outer")
 # tangential directions of the 4 basis vectors: (+,+), (-,+), (-,-), (+,-)
 _SIGNS = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
 
@@ -30,9 +35,16 @@ def _check_mu(mu: float) -> float:
     return mu
 
 
-def pyramid_basis(mu: float) -> np.ndarray:
-    """Basis of the inner pyramid in the contact frame (eq. 3.8): array (3, 4) of unit vectors."""
+def pyramid_basis(mu: float, pyramid: str = "inner") -> np.ndarray:
+    """Basis of the friction pyramid in the contact frame (eq. 3.8): array (3, 4) of unit vectors.
+
+    pyramid: "inner" (inscribed in the cone, the controller's) or "outer" (|f_x|, |f_y| <= mu f_n).
+    """
     mu = _check_mu(mu)
+    if pyramid == "outer":
+        mu *= np.sqrt(2.0)
+    elif pyramid != "inner":
+        raise ValueError(f"unknown friction pyramid {pyramid!r}; accepted: {', '.join(PYRAMIDS)}")
     t = mu / np.sqrt(2.0)
     b = np.empty((3, N_BASIS))
     b[0:2, :] = t * _SIGNS.T
@@ -40,7 +52,7 @@ def pyramid_basis(mu: float) -> np.ndarray:
     return b / np.sqrt(1.0 + mu * mu)
 
 
-def world_basis(rotation: np.ndarray, mu: float) -> np.ndarray:
+def world_basis(rotation: np.ndarray, mu: float, pyramid: str = "inner") -> np.ndarray:
     """Pyramid basis rotated to the world: R_contact @ B, array (3, 4).
 
     rotation: (3, 3) orientation of the contact frame in the world.
@@ -48,7 +60,7 @@ def world_basis(rotation: np.ndarray, mu: float) -> np.ndarray:
     r = np.asarray(rotation, dtype=float)
     if r.shape != (3, 3):
         raise ValueError(f"rotation must be a (3, 3) matrix, got shape {r.shape}")
-    return r @ pyramid_basis(mu)
+    return r @ pyramid_basis(mu, pyramid)
 
 
 def point_forces(rho: np.ndarray, basis: np.ndarray) -> np.ndarray:
@@ -75,9 +87,9 @@ def contact_wrench_matrix(points: np.ndarray, basis: np.ndarray, reference: np.n
     r = points - np.asarray(reference, dtype=float)
     n = points.shape[0]
     g = np.empty((6, N_BASIS * n))
-    for i in range(n):
-        g[0:3, N_BASIS * i:N_BASIS * (i + 1)] = basis
-        g[3:6, N_BASIS * i:N_BASIS * (i + 1)] = np.cross(r[i], basis.T).T
+    g[0:3] = np.tile(basis, n)
+    # moment of basis vector m at point i: r_i x B_m, columns ordered point by point
+    g[3:6] = np.cross(r[:, None, :], basis.T[None, :, :]).reshape(N_BASIS * n, 3).T
     return g
 
 
