@@ -75,3 +75,21 @@ def test_a_point_just_outside_is_infeasible():
     for v in region.vertices[::3]:
         out = v + 0.02 * (v - centre) / np.linalg.norm(v - centre)
         assert not feasible_at(contacts, MASS, out)
+
+
+def test_forces_at_the_vertices_balance_gravity():
+    from escher_core.contact.pyramid import contact_wrench_matrix, world_basis
+    from escher_core.support.equilibrium import EquilibriumLP
+    contacts = random_stance(3)
+    lp = EquilibriumLP(contacts, MASS)
+    region = support_region(contacts, MASS)
+    for v in region.vertices:
+        rho = lp.forces_at(v)
+        assert rho is not None and np.all(rho >= -1e-9)
+        g = np.hstack([contact_wrench_matrix(c.points(), world_basis(c.rotation, c.mu), np.zeros(3))
+                       for c in contacts])
+        wrench = g @ rho
+        w = MASS * 9.81
+        # contact wrench = minus gravity's: force (0, 0, w), moment c x (0, 0, w)
+        assert wrench == pytest.approx([0, 0, w, v[1] * w, -v[0] * w, 0], abs=1e-4)
+    assert lp.forces_at(region.vertices.mean(axis=0) + [5.0, 0.0]) is None

@@ -110,3 +110,13 @@ def test_bad_sets_mass_and_pyramid_are_refused():
         support_region(feet(), -1.0)
     with pytest.raises(ValueError, match="unknown friction pyramid"):
         support_region(feet(), MASS, "cone")
+
+
+def test_clip_halfplane_and_minkowski_sum():
+    from escher_core.support.polygon import clip_halfplane, minkowski_sum
+    square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
+    assert polygon_area(clip_halfplane(square, (1.0, 0.0), 0.3)) == pytest.approx(0.7)
+    assert polygon_area(clip_halfplane(square, (1.0, 1.0), 1.0)) == pytest.approx(0.5)
+    assert len(clip_halfplane(square, (1.0, 0.0), 2.0)) == 0
+    # square + segment of length 0.5 along x: area 1.5
+    assert polygon_area(minkowski_sum(square, [[0, 0], [0.5, 0]])) == pytest.approx(1.5)

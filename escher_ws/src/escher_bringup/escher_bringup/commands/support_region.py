@@ -98,7 +98,9 @@ def _run_contacts(args) -> int:
 
 
 def _fmt(v) -> str:
-    return "   n/a" if v is None else f"{v:+6.1f}"
+    if v is None:
+        return "   n/a"
+    return f"{0.0 if abs(v) < 0.05 else v:+6.1f}"     # no "-0.0" for a rounding residue
 
 
 def _run_table(args) -> int:

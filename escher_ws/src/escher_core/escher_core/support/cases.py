@@ -89,6 +89,9 @@ ASSUMPTIONS = (
     "edge)",
     "Fig. 5.1 (no geometry, force or feet friction stated; mu_s = infinity): the Fig. 5.14 pose "
     "and the 150 N normal limit",
+    "friction: the thesis reasons with the cone (F_T <= mu F_N in any direction); the exact "
+    "columns use the inner pyramid (0.71 to 1 times the cone's tangential force by direction, the "
+    "controller's) and the outer one (1 to 1.41 times): the cone's region lies between them",
     "thesis method: the feet polygon moved by eq. 5.8 (normal force) and eq. 5.9 (tangential, "
     "forward past the toes only); Fig. 5.1 d: the hull of feet and hand (its caption)",
 )

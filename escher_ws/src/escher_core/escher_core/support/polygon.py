@@ -9,7 +9,7 @@ import numpy as np
 
 from escher_core.motion.support import convex_hull, signed_distance
 
-__all__ = ["convex_hull", "minkowski_sum", "polygon_area", "signed_distance"]
+__all__ = ["clip_halfplane", "convex_hull", "minkowski_sum", "polygon_area", "signed_distance"]
 
 
 def polygon_area(vertices) -> float:
@@ -30,3 +30,18 @@ def minkowski_sum(*polygons) -> np.ndarray:
             raise ValueError("Minkowski sum of an empty point set")
         total = convex_hull((total[:, None, :] + p[None, :, :]).reshape(-1, 2))
     return total
+
+
+def clip_halfplane(vertices, normal, offset: float) -> np.ndarray:
+    """The part (k, 2) of a convex CCW polygon where normal . x >= offset (Sutherland-Hodgman)."""
+    v = np.asarray(vertices, dtype=float).reshape(-1, 2)
+    n = np.asarray(normal, dtype=float).reshape(2)
+    out = []
+    for i in range(len(v)):
+        a, b = v[i], v[(i + 1) % len(v)]
+        da, db = float(n @ a) - offset, float(n @ b) - offset
+        if da >= 0:
+            out.append(a)
+        if da * db < 0:
+            out.append(a + (b - a) * (da / (da - db)))
+    return np.array(out).reshape(-1, 2)

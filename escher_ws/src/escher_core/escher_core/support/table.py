@@ -8,10 +8,12 @@ one; the cone the thesis reasons with lies between the two pyramids.
 """
 from __future__ import annotations
 
+import numpy as np
+
 from escher_core.support.cases import HAND_FORCE, assumptions, escher_mass, feet_contacts, \
     fig_5_14_contacts
 from escher_core.support.contacts import normal_only
-from escher_core.support.polygon import polygon_area
+from escher_core.support.polygon import clip_halfplane, polygon_area
 from escher_core.support.projection import REL_TOL, support_region
 from escher_core.support.thesis import contact_hull, thesis_region
 
@@ -19,11 +21,25 @@ PYRAMIDS_SHOWN = ("inner", "outer")
 INFINITE_MU_PROBE = (1.0, 2.0, 5.0)    # mu values that show the exact region has no bound at inf
 
 
-def _exact(contacts, pyramid: str) -> float:
+def _region(contacts, pyramid: str):
     r = support_region(contacts, escher_mass(), pyramid)
     if r.status != "ok":
         raise RuntimeError(f"thesis case has no bounded region ({r.status}): {r.message}")
-    return r.area_m2
+    return r
+
+
+def _exact(contacts, pyramid: str) -> float:
+    return _region(contacts, pyramid).area_m2
+
+
+def _where(full, normal, toe: float, heel: float) -> tuple[float, float, float]:
+    """How the gain of `full` over `normal` (vertices, m) splits: past the toes (x > toe), past
+    the heels (x < heel), and between (m^2)."""
+    def parts(v):
+        ahead = polygon_area(clip_halfplane(v, (1.0, 0.0), toe))
+        behind = polygon_area(clip_halfplane(v, (-1.0, 0.0), -heel))
+        return np.array([ahead, behind, polygon_area(v) - ahead - behind])
+    return tuple(float(x) for x in parts(full) - parts(normal))
 
 
 def _percent(a: float, b: float) -> float:
@@ -55,6 +71,12 @@ def thesis_table() -> dict:
               **{mu: _exact(fig_5_14_contacts(mu), p) for mu in (0.2, 0.481, 0.5)}}
           for p in PYRAMIDS_SHOWN}
     probe = {mu: _exact(fig_5_14_contacts(mu), "inner") for mu in INFINITE_MU_PROBE}
+    wide_feet = _exact(normal_only(fig_5_14_contacts(0.2, foot_mu=10.0)), "inner")
+    toe = max(c.points()[:, 0].max() for c in feet)
+    heel = min(c.points()[:, 0].min() for c in feet)
+    normal_v = _region(normal_only(fig_5_14_contacts(0.2)), "inner").vertices
+    split = {mu: _where(_region(fig_5_14_contacts(mu), "inner").vertices, normal_v, toe, heel)
+             for mu in (0.2, 0.5)}
     rows = [
         _row("5.1 b", "feet only (reference)", 0.0, "the reference polygon", (a_feet, a_feet),
              {p: (ex[p]["feet"], a_feet) for p in PYRAMIDS_SHOWN},
@@ -66,7 +88,8 @@ def thesis_table() -> dict:
              "(eq. 5.8 with F_N); the exact region is smaller: the hand's push must be held by the "
              "feet's friction and, acting 0.4 m in front of the toes, it twists the robot (a yaw "
              "moment the feet's friction must hold too), so the full shift is reachable only near "
-             "the toes"),
+             f"the toes; with feet mu 10 instead of 0.8 the exact gain is "
+             f"{_percent(wide_feet, ex['inner']['feet']):+.0f} % (inner)"),
         _row("5.1 d", "hand normal + tangential (mu = inf) vs feet only", 91.0, "+91 %",
              (polygon_area(contact_hull(fig_5_14_contacts(1.0))), a_feet), {},
              "exact: unbounded at mu = inf (the wall's friction can press the robot onto its feet "
@@ -76,13 +99,17 @@ def thesis_table() -> dict:
              + ". The thesis method here is the hull of feet and hand (the caption's region a)"),
         _row("5.14 a", "mu 0.2, 150 N: full vs normal-only", 17.0, "+17 %",
              (a_full[0.2], a_normal), {p: (ex[p][0.2], ex[p]["normal"]) for p in PYRAMIDS_SHOWN},
-             f"eq. 5.9 gives x_C = {th[0.2].x_c:.3f} m past the toes; the exact region also "
-             "extends backwards past the heels and sideways (the hand's friction along z lifts "
-             "part of the weight), which the construction leaves out"),
+             f"eq. 5.9 gives x_C = {th[0.2].x_c:.3f} m past the toes and puts all the gain "
+             "there; of the exact (inner) gain over the normal-only region, "
+             "{:.4f} m^2 lies past the toes, {:.4f} m^2 past the heels and {:.4f} m^2 beside the "
+             "feet (the hand's friction along x and z also holds the robot leaning back, and "
+             "carries part of the weight)".format(*split[0.2])),
         _row("5.14 b", "full region, mu 0.5 vs mu 0.2", 33.0, "about +33 %",
              (a_full[0.5], a_full[0.2]), {p: (ex[p][0.5], ex[p][0.2]) for p in PYRAMIDS_SHOWN},
              "the construction grows linearly in mu (x_C of eq. 5.9) on one edge only; the exact "
-             "region grows on every edge the hand's friction can move"),
+             "region grows on every edge the hand's friction can move: at mu 0.5 its gain over "
+             "the normal-only region is {:.4f} m^2 past the toes, {:.4f} m^2 past the heels, "
+             "{:.4f} m^2 beside".format(*split[0.5])),
         _row("5.14 (mu 0.481)", "full region, mu 0.481 vs mu 0.2", 32.0, "about +32 %",
              (a_full[0.481], a_full[0.2]), {p: (ex[p][0.481], ex[p][0.2]) for p in PYRAMIDS_SHOWN},
              "the estimate of the thesis's ESCHER simulation (0.481) against the default 0.2"),
