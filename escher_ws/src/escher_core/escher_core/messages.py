@@ -12,15 +12,24 @@ import struct
 import numpy as np
 
 
+def time_seconds(t) -> float:
+    """A builtin_interfaces/Time (sec, nanosec) in s."""
+    return t.sec + t.nanosec * 1e-9
+
+
+def time_nanoseconds(t) -> int:
+    """A builtin_interfaces/Time (sec, nanosec) in ns."""
+    return int(t.sec) * 1_000_000_000 + int(t.nanosec)
+
+
 def stamp_seconds(msg) -> float:
     """header.stamp of a stamped message, in s."""
-    stamp = msg.header.stamp
-    return stamp.sec + stamp.nanosec * 1e-9
+    return time_seconds(msg.header.stamp)
 
 
 def stamp_nanoseconds(msg) -> int:
-    stamp = msg.header.stamp
-    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+    """header.stamp of a stamped message, in ns."""
+    return time_nanoseconds(msg.header.stamp)
 
 
 def cdr_header_stamp_nanoseconds(data: bytes) -> int:
@@ -53,22 +62,40 @@ def imu(msg) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return vector3(msg.linear_acceleration), vector3(msg.angular_velocity), quaternion_xyzw(msg.orientation)
 
 
-def joint_arrays(msg, joint_names: list[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(position, velocity, effort) of a JointState, reordered to `joint_names`.
+class JointOrder:
+    """Reads JointState arrays in a fixed joint order (the robot model's), by name.
 
-    Raises ValueError naming the missing joints when the message lacks some.
+    The index from a message's name list to `joint_names` is computed once and reused while the
+    messages keep the same list (a sensor stream always does).
     """
-    index = {name: i for i, name in enumerate(msg.name)}
-    missing = [n for n in joint_names if n not in index]
-    if missing:
-        raise ValueError(f"joint state lacks joints {missing[:5]}{'...' if len(missing) > 5 else ''}")
-    order = np.fromiter((index[n] for n in joint_names), dtype=int, count=len(joint_names))
 
-    def pick(values) -> np.ndarray:
-        arr = np.asarray(values, dtype=float)
-        return arr[order] if arr.size == len(msg.name) else np.zeros(len(joint_names))
+    def __init__(self, joint_names) -> None:
+        self.joint_names = list(joint_names)
+        self._names: tuple[str, ...] | None = None
+        self._index: np.ndarray | None = None
 
-    return pick(msg.position), pick(msg.velocity), pick(msg.effort)
+    def index(self, names) -> np.ndarray:
+        """Positions in `names` of the joints; ValueError naming the missing ones."""
+        key = tuple(names)
+        if key != self._names:
+            where = {name: i for i, name in enumerate(key)}
+            missing = [n for n in self.joint_names if n not in where]
+            if missing:
+                raise ValueError(f"joint state lacks joints {missing[:5]}{'...' if len(missing) > 5 else ''}")
+            self._index = np.fromiter((where[n] for n in self.joint_names), dtype=int, count=len(self.joint_names))
+            self._names = key
+        return self._index
+
+    def arrays(self, msg) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(position rad, velocity rad/s, effort N*m) of a JointState in joint order. Position and
+        velocity are required for every name (ValueError otherwise); a missing effort reads 0."""
+        order = self.index(msg.name)
+        n = len(msg.name)
+        if len(msg.position) != n or len(msg.velocity) != n:
+            raise ValueError("joint state needs position and velocity for every name")
+        effort = np.asarray(msg.effort, dtype=float)
+        return (np.asarray(msg.position, dtype=float)[order], np.asarray(msg.velocity, dtype=float)[order],
+                effort[order] if effort.size == n else np.zeros(len(order)))
 
 
 def odometry_base(msg) -> tuple[np.ndarray, np.ndarray]:
@@ -84,8 +111,10 @@ def odometry_base(msg) -> tuple[np.ndarray, np.ndarray]:
     return q_base, v_base
 
 
-def robot_configuration(odom_msg, joint_msg, joint_names: list[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(q, v, effort) in Pinocchio's free-flyer convention from an odometry and a joint state."""
+def robot_state(odom_msg, joint_msg, order: JointOrder) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(q, v, effort) in Pinocchio's free-flyer convention (docs/architecture.md) from an
+    odometry and a joint state: q = [base position, quaternion xyzw, joints], v = [base linear,
+    angular in the base frame, joint rates]."""
     q_base, v_base = odometry_base(odom_msg)
-    pos, vel, eff = joint_arrays(joint_msg, joint_names)
+    pos, vel, eff = order.arrays(joint_msg)
     return np.concatenate([q_base, pos]), np.concatenate([v_base, vel]), eff

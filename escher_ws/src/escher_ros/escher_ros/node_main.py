@@ -1,4 +1,9 @@
-"""The entry point every escher node executable shares (ros2 run PKG EXE calls its main)."""
+"""The entry point every escher node executable shares (ros2 run PKG EXE calls its main).
+
+Every node refuses a bad parameter the same way: its constructor raises ValueError (escher_ros.
+parameters checks each value against config/<node>.yaml), and run_node prints one line
+`name: what is wrong and what is accepted` and exits 2, nothing started.
+"""
 from __future__ import annotations
 
 import sys
@@ -8,31 +13,38 @@ import rclpy
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+
+EXIT_BAD_PARAMETER = 2
 
 
 def run_node(name: str, make_node: Callable[[], Node], argv: list[str] | None = None,
              executor: Callable[[], Executor] = SingleThreadedExecutor,
-             spin: Callable[[Node, Executor], None] | None = None) -> int:
+             spin: Callable[[Node, Executor], int | None] | None = None, signals: bool = True) -> int:
     """Init rclpy, construct the node, spin it until Ctrl-C or shutdown, clean up.
 
     A ValueError or FileNotFoundError from the constructor is a bad parameter or file: one line
-    `name: what is wrong` on stderr and exit status 2, nothing started. Otherwise exit status 0.
-    `spin(node, executor)` replaces `executor.spin()` for a node with its own loop.
+    `name: what is wrong` on stderr and exit status 2, nothing started. Otherwise the exit status
+    is what `spin(node, executor)` returns (0 for None); it replaces `executor.spin()` for a node
+    with its own loop. signals=False: rclpy installs no signal handlers (the node handles SIGINT
+    and SIGTERM itself, e.g. to close a bag).
     """
-    rclpy.init(args=argv if argv is not None else sys.argv)
+    rclpy.init(args=argv if argv is not None else sys.argv,
+               signal_handler_options=SignalHandlerOptions.ALL if signals else SignalHandlerOptions.NO)
     try:
         node = make_node()
     except (ValueError, FileNotFoundError) as err:
         print(f"{name}: {err}", file=sys.stderr)
         rclpy.try_shutdown()
-        return 2
+        return EXIT_BAD_PARAMETER
     spinner = executor()
     spinner.add_node(node)
+    status = 0
     try:
         if spin is None:
             spinner.spin()
         else:
-            spin(node, spinner)
+            status = spin(node, spinner) or 0
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except _rclpy.RCLError:
@@ -41,4 +53,4 @@ def run_node(name: str, make_node: Callable[[], Node], argv: list[str] | None = 
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
-    return 0
+    return status

@@ -1,0 +1,89 @@
+# Friction estimator (thesis 5.4: eq. 5.3, 5.4, Algorithm 1): the one definition of its parameters
+# (generate_parameter_library format, escher_core/params.py). SI units: s, N, Hz.
+# The request's own fields (EstimateFriction.srv) come with each call; these are the node's.
+friction_estimator:
+  use_sim_time:
+    type: bool
+    default_value: true
+    description: "run on /clock (the comms manager's sim time, or a replay's)"
+  default_step_period:
+    type: double
+    default_value: 1.0
+    description: "s, the step period of a request with step_period = 0"
+    validation:
+      gt<>: [0.0]
+  default_hold_time:
+    type: double
+    default_value: 3.5
+    description: "s the maximum must stay highest, for a request with a negative hold_time (thesis 5.4.3)"
+    validation:
+      gt_eq<>: [0.0]
+  default_max_tangential_force:
+    type: double
+    default_value: 30.0
+    description: "N, the F_T,d limit of a request with max_tangential_force = 0"
+    validation:
+      gt<>: [0.0]
+  timeout:
+    type: double
+    default_value: 120.0
+    description: "s of sim time Algorithm 1 may run"
+    validation:
+      gt<>: [0.0]
+  ramp_down_time:
+    type: double
+    default_value: 1.0
+    description: "s over which F_T,d is brought back to 0 after Algorithm 1"
+    validation:
+      gt_eq<>: [0.0]
+  force_cutoff_hz:
+    type: double
+    default_value: 5.0
+    description: "Hz, low-pass of the ankle forces (0 = unfiltered)"
+    validation:
+      gt_eq<>: [0.0]
+  dt:
+    type: double
+    default_value: 0.001
+    description: "s, the sensor tick period"
+    validation:
+      gt<>: [0.0]
+  imu_weight:
+    type: double
+    default_value: -1.0
+    description: "the IMU's weight in the CoG-acceleration fusion: -1 = measured in the calibration second (minimum variance), 0.5 = the thesis's equal fusion, any value in [0, 1] fixes it"
+    read_only: true
+    validation:
+      bounds<>: [-1.0, 1.0]
+  progress_rate:
+    type: double
+    default_value: 50.0
+    description: "Hz of sim time of the progress messages"
+    validation:
+      gt<>: [0.0]
+  controller_node:
+    type: string
+    default_value: momentum_controller
+    description: "the controller whose friction.<hand> parameter the run sets (a node name, relative)"
+    read_only: true
+    validation:
+      not_empty<>: []
+  probe_friction:
+    type: double
+    default_value: 2.0
+    description: "the hand's mu in the controller while probing: the controller must be allowed past the surface's cone to find it (thesis 5.4); the estimate replaces it"
+    validation:
+      gt<>: [0.0]
+  sensor_timeout:
+    type: double
+    default_value: 10.0
+    description: "s of wall time without a sensor tick before a run is aborted"
+    validation:
+      gt<>: [0.0]
+  tick_horizon:
+    type: double
+    default_value: 2.0
+    description: "s of sim time an incomplete tick waits for its missing messages (a sample DDS lost is resent by reliable repair) before it is given up"
+    read_only: true
+    validation:
+      gt<>: [0.0]
