@@ -65,8 +65,25 @@ ESTIMATOR_HAND_WRENCH = f"{FRICTION_ESTIMATOR}/hand_wrench"
 ESTIMATE_PROGRESS = f"{FRICTION_ESTIMATOR}/progress"
 ESTIMATE_RESULT = f"{FRICTION_ESTIMATOR}/result"
 
+# bag player
+PLAYER_RESUME = f"{BAG_PLAYER}/resume"
+PLAYER_PAUSE = f"{BAG_PLAYER}/pause"
+
 # the sensor topics every estimator of the robot's state reads (the friction estimator's tick)
 SENSORS = (JOINT_STATES, ODOMETRY, LEFT_ANKLE_FT, RIGHT_ANKLE_FT, IMU)
+# what the bag recorder keeps by default (`escher launch --record`): a run, re-estimable offline
+RECORDED = (*SENSORS, EFFORT_COMMANDS, MOTION_STATE, CONTROLLER_STATUS, ESTIMATE_PROGRESS, ESTIMATE_RESULT,
+            f"{GROUND_TRUTH}/*")
+
+
+def get_parameters(node: str) -> str:
+    """The GetParameters service every rclpy node offers, e.g. "momentum_controller/get_parameters"."""
+    return f"{node}/get_parameters"
+
+
+def set_parameters(node: str) -> str:
+    """The SetParameters service every rclpy node offers."""
+    return f"{node}/set_parameters"
 
 
 def private(node: str, name: str) -> str:

@@ -3,9 +3,21 @@
 uint8 RUNNING=0
 uint8 SUCCEEDED=1
 uint8 ABORTED=2
+# why a request or a run ended as it did (the `code` here and in EstimateFriction's response;
+# escher_core.friction.lifecycle.RunCode has the same values)
+uint8 OK=0                 # accepted, running or succeeded
+uint8 INVALID_REQUEST=1    # a request value is not accepted (the message says which and what is)
+uint8 NOT_IN_CONTACT=2     # the hand is not in contact in multi_contact (at the request or the start tick)
+uint8 BUSY=3               # an estimation is already running
+uint8 START_TIME_PAST=4    # the requested start tick is older than the newest sensor tick
+uint8 CONTACT_LOST=5       # the motion manager left the hand's contact during the run
+uint8 NO_SLIP=6            # Algorithm 1 ended without a slip (timeout or max_tangential_force)
+uint8 NO_SENSOR_DATA=7     # no sensor tick for sensor_timeout s (the simulation or replay stopped)
+uint8 INTAKE_FAILED=8      # the sensor intake stopped on an error
 std_msgs/Header header
-string hand            # "left" or "right"
+string hand            # the hand contact: "left_hand" or "right_hand"
 uint8 state            # RUNNING, SUCCEEDED or ABORTED
+uint8 code             # OK, or why it was aborted
 float64 f_t_desired    # current tangential setpoint F_T,d
 float64 f_n_desired    # normal setpoint F_N,d
 float64 f_t            # measured tangential force F_T,m (eq. 5.3)
@@ -17,7 +29,7 @@ float64 f_n_at_max     # F_N,m at the running maximum
 float64 t_max          # time of the maximum since the start, s
 float64 elapsed        # time since the start, s
 bool slip_detected
-string phase           # "estimating", "ramp_down", "done", "aborted"
+string phase           # "calibrating", "estimating", "releasing", "ramp_down", "done", "aborted"
 string message
 uint32 ticks           # sensor ticks the run has used so far
 uint32 dropped_ticks   # sensor ticks given up incomplete (a sensor message missing) since the start

@@ -30,6 +30,9 @@ IMU_FRAME = "pelvis_imu"
 CONTACT_FRAMES: dict[str, str] = {"left_foot": "l_sole", "right_foot": "r_sole",
                                   "left_hand": "l_palm", "right_hand": "r_palm"}
 ANKLE_FT_FRAMES: dict[str, str] = {"left_foot": "l_ankle_ft", "right_foot": "r_ankle_ft"}
+# the tangential axes of a contact frame, by name (a friction estimate slides the hand along one)
+TANGENTIAL_AXES: dict[str, tuple[float, float, float]] = {"x": (1.0, 0.0, 0.0), "-x": (-1.0, 0.0, 0.0),
+                                                          "y": (0.0, 1.0, 0.0), "-y": (0.0, -1.0, 0.0)}
 HAND_LINKS: dict[str, str] = {"left_hand": "l_hand", "right_hand": "r_hand"}
 
 # joint groups, by the URDF joint names' parts (docs/architecture.md lists the 38 joints)

@@ -8,11 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from escher_core.model import RobotModel
-from escher_core.motion.manager import HAND_CONTACT_NAME, MotionInputs
+from escher_core.model import RobotModel, names
+from escher_core.motion.signals import MotionInputs
 from escher_core.motion.support import dcm
-
-FOOT_CONTACTS = ("left_foot", "right_foot")
 
 
 class MotionKinematics:
@@ -21,7 +19,7 @@ class MotionKinematics:
     def __init__(self, model: RobotModel | None = None):
         self.model = model if model is not None else RobotModel()
         self.gravity = float(np.linalg.norm(self.model.gravity)) or 9.81
-        missing = [n for n in (*FOOT_CONTACTS, *HAND_CONTACT_NAME.values()) if n not in self.model.contacts]
+        missing = [n for n in names.CONTACTS if n not in self.model.contacts]
         if missing:
             raise ValueError(f"robot model lacks contacts {missing}")
 
@@ -35,12 +33,12 @@ class MotionKinematics:
         frame in the world (m/s)."""
         m = self.model
         m.update(q, v)
-        feet = np.vstack([m.contact_points_world(n) for n in FOOT_CONTACTS])
+        feet = np.vstack([m.contact_points_world(n) for n in names.FEET])
         ground = float(np.mean(feet[:, 2]))
         xi = dcm(m.com, m.vcom, ground, self.gravity)
         hand_points, hand_speeds = {}, {}
-        for hand, name in HAND_CONTACT_NAME.items():
-            hand_points[hand] = m.contact_pose[name][0].copy()
-            hand_speeds[hand] = float(np.linalg.norm(m.contact_vel[name][:3]))
+        for hand in names.HANDS:
+            hand_points[hand] = m.contact_pose[hand][0].copy()
+            hand_speeds[hand] = float(np.linalg.norm(m.contact_vel[hand][:3]))
         return MotionInputs(dcm=xi, support_points=feet, hand_points=hand_points,
                             hand_speeds=hand_speeds, base_orientation=np.asarray(q[3:7], dtype=float))

@@ -1,0 +1,66 @@
+"""What goes into the motion manager each tick and what comes out of it (no rclpy).
+
+Hands are keyed by their contact names (left_hand, right_hand: escher_core.model.names).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from escher_core.motion.codes import MotionCode
+
+
+@dataclass
+class MotionInputs:
+    """What the caller computes from joint states, odometry and kinematics for one tick.
+
+    dcm: DCM (x, y[, z]) in the world, m. support_points: foot contact points (n, 2|3) in the
+    world, m. hand_points: palm contact-frame origins {hand: (x, y[, z])}, m. hand_speeds: linear
+    speed of each palm frame in the world {hand: m/s}. base_orientation: pelvis quaternion x y z w.
+    Missing or non-finite values count as unknown.
+    """
+
+    dcm: object = None
+    support_points: object = None
+    hand_points: dict | None = None
+    hand_speeds: dict | None = None
+    base_orientation: object = None
+
+
+@dataclass(frozen=True)
+class HandSetpoint:
+    """What the controller gets for one hand: normal force (N) along the palm contact normal z,
+    contact weight in [0, 1], and the hand task weight scale in [0, 1]."""
+
+    hand: str
+    in_contact: bool
+    phase: str
+    normal_force: float
+    target_force: float
+    weight: float
+    task_weight: float
+
+    @property
+    def force(self) -> tuple[float, float, float]:
+        """Desired force in the palm contact frame (N): (0, 0, F_N)."""
+        return (0.0, 0.0, self.normal_force)
+
+
+@dataclass(frozen=True)
+class MotionOutput:
+    t: float | None
+    behavior: str
+    locomotion: str
+    manipulation: str
+    attention: str
+    controller_active: bool               # False: joint hold (stand_prep, idle, fall)
+    contacts: dict                        # ContactSet: {"left_foot": 1.0, ..., "right_hand": w}
+    hands: dict                           # {"left_hand": HandSetpoint, "right_hand": HandSetpoint}
+    slip_safeguard_suspended: bool
+    message: str                          # why the last transition happened
+    code: MotionCode = MotionCode.STARTED  # ... as a code (MotionState.code)
+    events: tuple = field(default_factory=tuple)   # MotionEvents of this tick
+
+    @property
+    def hand_contacts(self) -> dict:
+        """{hand: contact weight} of the hands in contact (for MotionState)."""
+        return {h: s.weight for h, s in self.hands.items() if s.in_contact}
