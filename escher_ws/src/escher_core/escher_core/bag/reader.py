@@ -18,6 +18,7 @@ from rosbags.rosbag2.storage_mcap import McapReader
 from rosbags.serde import SerdeError
 
 from escher_core.bag import crc
+from escher_core.bag.legacy import Upgrader
 from escher_core.bag.errors import BagError
 from escher_core.bag.typestore import escher_typestore, is_base_type, types_from_schema
 
@@ -136,6 +137,7 @@ class BagReader:
                     raise BagError(f"bag {self.path}: the schema of {conn.msgtype} (topic "
                                    f"{conn.topic}) cannot be parsed: {err}") from None
         self.typestore = escher_typestore(bag_types)
+        self.upgrader = Upgrader(self.typestore, escher_typestore())   # older wires read as today's
         missing = sorted({c.msgtype for c in self._by_topic.values()} - set(self.typestore.fielddefs))
         if missing:
             raise BagError(f"bag {self.path}: no definition of {', '.join(missing)} (no schema "
@@ -206,7 +208,8 @@ class BagReader:
         """(topic, log time ns, message) in log-time order.
 
         topics: names or fnmatch patterns (None = all); start_ns <= t < stop_ns;
-        raw=True yields the CDR bytes instead of a deserialized rosbags message object.
+        raw=True yields the CDR bytes instead of a deserialized rosbags message object. Messages
+        of an older wire come as today's (escher_core.bag.legacy), deserialized or as bytes.
         """
         conns = self._select(topics)
         if not conns:
@@ -221,10 +224,14 @@ class BagReader:
             except _READ_ERRORS as err:
                 raise _explain(self.path, err) from None
             if raw:
-                yield conn.topic, stamp, data
+                try:
+                    yield conn.topic, stamp, self.upgrader.cdr(conn.msgtype, data)
+                except (SerdeError, *_READ_ERRORS) as err:
+                    raise BagError(f"bag {self.path}: message {index} (topic {conn.topic}, t = {stamp} ns) "
+                                   f"cannot be read as today's {conn.msgtype}: {err}") from None
             else:
                 try:
-                    msg = self.typestore.deserialize_cdr(data, conn.msgtype)
+                    msg = self.upgrader.message(conn.msgtype, self.typestore.deserialize_cdr(data, conn.msgtype))
                 except (SerdeError, *_READ_ERRORS) as err:
                     raise BagError(f"bag {self.path}: corrupted: message {index} (topic "
                                    f"{conn.topic}, t = {stamp} ns) cannot be decoded as "

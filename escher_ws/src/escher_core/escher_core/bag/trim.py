@@ -11,8 +11,10 @@ from pathlib import Path
 from mcap.reader import make_reader
 from mcap.writer import CompressionType, Writer
 
+from escher_core import topics
 from escher_core.bag.errors import BagError
 from escher_core.bag.reader import find_mcap
+from escher_core.model import names
 
 
 def trim_bag(source: str | Path, output: str | Path, topics: list[str], start_ns: int, stop_ns: int,
@@ -68,10 +70,11 @@ def trim_bag(source: str | Path, output: str | Path, topics: list[str], start_ns
     return {"messages": count, "bytes": output.stat().st_size}
 
 
-# what an offline re-estimation reads, plus the true hand wrench for plots
-RUN_TOPICS = ["/joint_states", "/pelvis/odom", "/left_ankle_ft/wrench", "/right_ankle_ft/wrench",
-              "/pelvis_imu/imu", "/friction_estimator/progress", "/friction_estimator/result",
-              "/motion_manager/state", "/ground_truth/right_hand/wrench", "/ground_truth/left_hand/wrench"]
+# what an offline re-estimation reads, plus the true hand wrench for plots (resolved names)
+RESULT, MOTION_STATE = topics.absolute(topics.ESTIMATE_RESULT), topics.absolute(topics.MOTION_STATE)
+RUN_TOPICS = [topics.absolute(t) for t in (*topics.SENSORS, topics.ESTIMATE_PROGRESS, topics.ESTIMATE_RESULT,
+                                           topics.MOTION_STATE,
+                                           *(topics.ground_truth_hand(h, "wrench") for h in names.HANDS))]
 
 
 def trim_to_run(source: str | Path, output: str | Path, before: float = 0.0, after: float = 1.0) -> dict:
@@ -80,10 +83,10 @@ def trim_to_run(source: str | Path, output: str | Path, before: float = 0.0, aft
     past its result, with the motion state it ran in (bag_player replays it first)."""
     from escher_core.bag.reader import BagReader
     with BagReader(source) as reader:
-        results = [m for _, _, m in reader.messages(["/friction_estimator/result"])]
+        results = [m for _, _, m in reader.messages([RESULT])]
     if not results:
-        raise BagError(f"bag {source}: no /friction_estimator/result: not a recorded estimation run")
+        raise BagError(f"bag {source}: no {RESULT}: not a recorded estimation run")
     last = results[-1]
     start = int(round((last.start_time - before) * 1e9))
     stop = int(round((last.start_time + last.elapsed + after) * 1e9))
-    return trim_bag(source, output, RUN_TOPICS, start, stop, latched=("/motion_manager/state",))
+    return trim_bag(source, output, RUN_TOPICS, start, stop, latched=(MOTION_STATE,))

@@ -17,8 +17,6 @@ from pathlib import Path
 import numpy as np
 
 GRAVITY = np.array([0.0, 0.0, -9.81])
-SENSOR_FRAMES = {"left": "l_ankle_ft", "right": "r_ankle_ft"}
-PALM_FRAMES = {"left": "l_palm", "right": "r_palm"}
 
 
 def mass_below_joint(urdf: str | Path, joint: str) -> float:

@@ -7,19 +7,21 @@ import numpy as np
 
 from escher_core.friction.cog_acceleration import CogAcceleration, check_imu_weight
 from escher_core.friction.filters import LowPass
-from escher_core.friction.hand_force import (PALM_FRAMES, SENSOR_FRAMES, ground_force_on_foot,
-                                             hand_force_world, mass_below_joint, to_contact_frame)
+from escher_core.friction.hand_force import (ground_force_on_foot, hand_force_world, mass_below_joint,
+                                             to_contact_frame)
 from escher_core.friction.ticks import SensorTick
+from escher_core.model import names
 from escher_core.model.robot_model import RobotModel
 from escher_core.rotations import quat_to_matrix
 
 
 @dataclass(frozen=True)
 class ObserverConfig:
-    """Filter settings (thesis 5.4.1: low-pass filtered F/T data, Kalman-filtered IMU)."""
+    """Filter settings (thesis 5.4.1: low-pass filtered F/T data, Kalman-filtered IMU). dt and
+    force_cutoff_hz are the estimator's parameters (EstimatorConfig.observer builds this)."""
 
-    dt: float = 0.001                # s, sensor tick period
-    force_cutoff_hz: float = 5.0     # low-pass of the F/T forces
+    dt: float                        # s, sensor tick period
+    force_cutoff_hz: float           # Hz, low-pass of the F/T forces
     imu_std: float = 0.05            # m/s^2, IMU noise assumed by the Kalman filter
     imu_jerk_std: float = 20.0       # m/s^3, the Kalman random-walk rate
     kinematic_cutoff_hz: float = 10.0
@@ -36,19 +38,19 @@ class ObserverConfig:
 
 
 class HandForceObserver:
-    """f_hand in the palm frame of `hand` from ankle F/T + CoG acceleration (eq. 5.3), N.
+    """f_hand in the palm frame of `hand` (a hand contact: left_hand, right_hand) from ankle F/T +
+    CoG acceleration (eq. 5.3), N.
 
     Never reads ground truth: only the sensor tick and the robot model.
     """
 
-    def __init__(self, model: RobotModel, hand: str, config: ObserverConfig = ObserverConfig()):
-        if hand not in PALM_FRAMES:
-            raise ValueError(f"unknown hand '{hand}' (accepted: {', '.join(PALM_FRAMES)})")
+    def __init__(self, model: RobotModel, hand: str, config: ObserverConfig):
         self.model = model
-        self.hand = hand
-        self.palm_frame = PALM_FRAMES[hand]
-        self.foot_mass = {side: mass_below_joint(model.urdf_path, frame) for side, frame in SENSOR_FRAMES.items()}
-        self.force_filter = {side: LowPass(config.force_cutoff_hz, config.dt) for side in SENSOR_FRAMES}
+        self.hand = names.check_hand(hand)
+        self.palm_frame = names.CONTACT_FRAMES[hand]
+        self.foot_mass = {foot: mass_below_joint(model.urdf_path, frame)
+                          for foot, frame in names.ANKLE_FT_FRAMES.items()}
+        self.force_filter = {foot: LowPass(config.force_cutoff_hz, config.dt) for foot in names.FEET}
         self.cog = CogAcceleration(config.dt, config.imu_std, config.imu_jerk_std, config.kinematic_cutoff_hz,
                                    config.imu_weight, config.fusion_window)
 
@@ -56,10 +58,10 @@ class HandForceObserver:
         m = self.model
         m.update_kinematics(tick.q, tick.v)   # eq. 5.3 needs no dynamics terms
         feet = []
-        for side, frame in SENSOR_FRAMES.items():
+        for foot, frame in names.ANKLE_FT_FRAMES.items():
             _, rotation = m.frame_placement(frame)
-            force = self.force_filter[side](tick.ft[side][0])
-            feet.append(ground_force_on_foot(force, rotation, self.foot_mass[side]))
+            force = self.force_filter[foot](tick.ft[foot][0])
+            feet.append(ground_force_on_foot(force, rotation, self.foot_mass[foot]))
         q = np.asarray(tick.imu_orientation, dtype=float)
         imu_rotation = quat_to_matrix(q / np.linalg.norm(q))
         a_cog = self.cog(tick.specific_force, imu_rotation, m.vcom, tick.t)

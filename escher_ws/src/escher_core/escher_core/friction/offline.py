@@ -1,9 +1,9 @@
 """Offline re-estimation of a recorded run: the live pipeline over a bag's sensor messages.
 
 The request, the start tick and the observer settings (the CoG-acceleration fusion) come from the
-recorded /friction_estimator/progress (or result) messages; the same TickAssembler, eq. 5.3
+recorded friction_estimator progress (or result) messages; the same TickAssembler, eq. 5.3
 observer and Algorithm 1 then run over the recorded sensor ticks from that start tick on, so the
-offline estimate equals the live one.
+offline estimate equals the live one. A bag stores resolved (absolute) topic names.
 """
 from __future__ import annotations
 
@@ -11,13 +11,16 @@ import math
 from dataclasses import dataclass
 from typing import Callable, Iterable
 
-from escher_core.friction.cog_acceleration import THESIS_IMU_WEIGHT, imu_weight_from_setting
+from escher_core import topics
+from escher_core.friction.cog_acceleration import THESIS_IMU_WEIGHT
+from escher_core.friction.config import EstimatorConfig
 from escher_core.friction.observer import ObserverConfig
 from escher_core.friction.run import EstimationRequest, EstimationRun, result_summary
-from escher_core.friction.ticks import SENSOR_TOPICS, TickAssembler
+from escher_core.friction.ticks import TickAssembler
 from escher_core.model.robot_model import RobotModel
 
-ESTIMATE_TOPICS = ("/friction_estimator/progress", "/friction_estimator/result")
+PROGRESS, RESULT = topics.absolute(topics.ESTIMATE_PROGRESS), topics.absolute(topics.ESTIMATE_RESULT)
+ESTIMATE_TOPICS = (PROGRESS, RESULT)
 
 Messages = Iterable[tuple[str, int, object]]   # (topic, log time ns, message)
 
@@ -36,31 +39,33 @@ class RecordedRun:
     live: object | None          # the recorded /friction_estimator/result message, if any
 
 
-def recorded_observer(first) -> ObserverConfig:
+def recorded_observer(first, config: EstimatorConfig) -> ObserverConfig:
     """The live run's observer settings from its first message. Bags recorded before the message
     had imu_weight_setting come from estimators that used the thesis's equal fusion."""
-    setting = getattr(first, "imu_weight_setting", THESIS_IMU_WEIGHT)
-    return ObserverConfig(imu_weight=imu_weight_from_setting(setting))
+    return config.observer(getattr(first, "imu_weight_setting", THESIS_IMU_WEIGHT))
 
 
-def recorded_run(messages: Messages) -> RecordedRun:
-    """The first recorded run in the /friction_estimator/progress and result messages."""
+def recorded_run(messages: Messages, config: EstimatorConfig | None = None) -> RecordedRun:
+    """The first recorded run in the estimator's progress and result messages; what the recording
+    does not say (timeout, filter settings) is the estimator's defaults (`config`)."""
+    config = config or EstimatorConfig.load()
     first, result = None, None
     for topic, _, msg in messages:
         if topic not in ESTIMATE_TOPICS:
             continue
         if first is None:
             first = msg
-        if topic == ESTIMATE_TOPICS[1] and math.isclose(msg.start_time, first.start_time):
+        if topic == RESULT and math.isclose(msg.start_time, first.start_time):
             result = msg
     if first is None:
-        raise OfflineError("the bag has no /friction_estimator/progress or /friction_estimator/result message: "
-                           "record an estimation run (escher launch --record PATH, then escher estimate)")
+        raise OfflineError(f"the bag has no {PROGRESS} or {RESULT} message: record an estimation run "
+                           "(escher launch --record PATH, then escher estimate)")
     request = EstimationRequest(hand=first.hand, normal_force=first.f_n_desired, step=first.step,
                                 step_period=first.step_period, hold_time=first.hold_time,
                                 max_tangential_force=first.max_tangential_force, direction=first.direction,
+                                timeout=config.timeout, ramp_down_time=config.ramp_down_time,
                                 fine_step=getattr(first, "fine_step", 0.0))
-    return RecordedRun(request, float(first.start_time), recorded_observer(first), result)
+    return RecordedRun(request, float(first.start_time), recorded_observer(first, config), result)
 
 
 def rerun(open_messages: Callable[[tuple[str, ...]], Messages], model: RobotModel | None = None,
@@ -73,7 +78,7 @@ def rerun(open_messages: Callable[[tuple[str, ...]], Messages], model: RobotMode
     model = model or RobotModel()
     assembler = TickAssembler(model.joint_names)
     run = EstimationRun(model, recorded.request, t0, observer or recorded.observer)
-    for topic, _, msg in open_messages(tuple(SENSOR_TOPICS)):
+    for topic, _, msg in open_messages(assembler.topics):
         for tick in assembler.add(topic, msg):
             if tick.t < t0 - 1e-10:
                 continue

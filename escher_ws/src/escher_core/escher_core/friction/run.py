@@ -16,51 +16,38 @@ import numpy as np
 from escher_core.estimation.algorithm1 import FrictionApproximation, FrictionResult
 from escher_core.friction.observer import HandForceObserver, ObserverConfig
 from escher_core.friction.ticks import SensorTick
+from escher_core.model import names
 from escher_core.model.robot_model import RobotModel
 
-HANDS = ("left", "right")
-DIRECTIONS = {"x": np.array([1.0, 0.0, 0.0]), "-x": np.array([-1.0, 0.0, 0.0]),
-              "y": np.array([0.0, 1.0, 0.0]), "-y": np.array([0.0, -1.0, 0.0])}
+DIRECTIONS = {name: np.array(axis) for name, axis in names.TANGENTIAL_AXES.items()}   # palm frame
 
 
 @dataclass(frozen=True)
 class EstimationRequest:
-    """The EstimateFriction request with defaults applied; validate() says what is wrong."""
+    """The EstimateFriction request with the estimator's defaults applied (config/
+    friction_estimator.yaml: EstimatorConfig.request); validate() says what is wrong."""
 
-    hand: str = "right"
-    normal_force: float = 15.0          # N, F_N,d
-    step: float = 0.5                   # N, k
-    step_period: float = 1.0            # s
-    hold_time: float = 3.5              # s (thesis 5.4.3)
-    max_tangential_force: float = 30.0  # N
-    direction: str = "y"
-    timeout: float = 120.0              # s of sim time
-    ramp_down_time: float = 1.0         # s to bring F_T back to 0
+    hand: str                           # a hand contact: left_hand, right_hand
+    normal_force: float                 # N, F_N,d
+    step: float                         # N, k
+    step_period: float                  # s
+    hold_time: float                    # s (thesis 5.4.3)
+    max_tangential_force: float         # N
+    direction: str                      # tangential axis of the palm frame: DIRECTIONS
+    timeout: float                      # s of sim time
+    ramp_down_time: float               # s to bring F_T back to 0
     back_off: bool = True               # hold the max's setpoint while hold_time confirms it (safer)
     average_window: float = 0.25        # s: Algorithm 1 reads the mean force over this window
     calibration_time: float = 1.0       # s at F_T,d = 0 first, to estimate the IMU bias
     start_time: float = 0.0             # s of sim time: 0 = the next tick, else the first tick at or after it
     fine_step: float = 0.0              # N: 0 = one pass (thesis); else the coarse-to-fine second pass
 
-    @classmethod
-    def from_service(cls, request, defaults: "EstimationRequest") -> "EstimationRequest":
-        """An EstimateFriction request (attributes as in the .srv); a step_period or
-        max_tangential_force of 0, a negative hold_time or an empty direction selects the default."""
-        hold = request.hold_time
-        return cls(hand=request.hand, normal_force=request.normal_force, step=request.step,
-                   step_period=request.step_period if request.step_period != 0 else defaults.step_period,
-                   hold_time=hold if (hold >= 0 or math.isnan(hold)) else defaults.hold_time,
-                   max_tangential_force=(request.max_tangential_force if request.max_tangential_force != 0
-                                         else defaults.max_tangential_force),
-                   direction=request.direction or defaults.direction, timeout=defaults.timeout,
-                   ramp_down_time=defaults.ramp_down_time, back_off=defaults.back_off,
-                   average_window=defaults.average_window, calibration_time=defaults.calibration_time,
-                   start_time=request.start_time, fine_step=request.fine_step)
-
     def validate(self) -> str:
         """'' when the request is acceptable, else what is wrong and what is accepted."""
-        if self.hand not in HANDS:
-            return f"unknown hand '{self.hand}' (accepted: left, right)"
+        try:
+            names.check_hand(self.hand)
+        except ValueError as err:
+            return str(err)
         checks = [("normal_force", self.normal_force, "> 0 N"), ("step", self.step, "> 0 N"),
                   ("step_period", self.step_period, "> 0 s"), ("max_tangential_force",
                                                                self.max_tangential_force, "> 0 N")]
@@ -116,7 +103,7 @@ class EstimationRun:
     """Algorithm 1 + eq. 5.3 for one request; `t0` is the sim time of the first tick (s)."""
 
     def __init__(self, model: RobotModel, request: EstimationRequest, t0: float,
-                 observer_config: ObserverConfig = ObserverConfig()):
+                 observer_config: ObserverConfig):
         problem = request.validate()
         if problem:
             raise ValueError(problem)

@@ -9,16 +9,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from escher_core import messages
+from escher_core import messages, topics
+from escher_core.model import names
 
-# topic -> role in a tick
-SENSOR_TOPICS = {
-    "/joint_states": "joints",
-    "/pelvis/odom": "odom",
-    "/left_ankle_ft/wrench": "ft_left",
-    "/right_ankle_ft/wrench": "ft_right",
-    "/pelvis_imu/imu": "imu",
-}
+# the role of each sensor topic in a tick (an ankle F/T sensor's role is its foot contact)
+SENSOR_ROLES: dict[str, str] = {topics.JOINT_STATES: "joints", topics.ODOMETRY: "odom",
+                                **{topic: foot for foot, topic in topics.ANKLE_FT.items()}, topics.IMU: "imu"}
 
 
 @dataclass
@@ -29,7 +25,7 @@ class SensorTick:
     stamp_ns: int
     q: np.ndarray
     v: np.ndarray
-    ft: dict[str, tuple[np.ndarray, np.ndarray]]   # side -> (force N, torque N*m), sensor frame
+    ft: dict[str, tuple[np.ndarray, np.ndarray]]   # foot contact -> (force N, torque N*m), sensor frame
     specific_force: np.ndarray  # m/s^2, IMU frame
     gyro: np.ndarray            # rad/s, IMU frame
     imu_orientation: np.ndarray  # xyzw, IMU frame in the world
@@ -42,17 +38,21 @@ class TickAssembler:
     different topics may arrive out of order (separate DDS writers, an executor working off a
     backlog): complete ticks wait for older incomplete ones, which are given up (counted in
     `dropped`) only once a tick more than `horizon_ns` newer has arrived.
+
+    Topics are the resolved names in `namespace` ("" or "/r1"): what a bag stores and what a
+    node's subscription reports (`topics` lists them).
     """
 
-    def __init__(self, joint_names: list[str], horizon_ns: int = 500_000_000):
-        self.joint_names = list(joint_names)
+    def __init__(self, joint_names: list[str], horizon_ns: int = 500_000_000, namespace: str = ""):
+        self.joint_order = messages.JointOrder(joint_names)
+        self.roles = {topics.absolute(name, namespace): role for name, role in SENSOR_ROLES.items()}
         self.horizon_ns = int(horizon_ns)
         self.partial: dict[int, dict[str, object]] = {}
         self.dropped = 0
         self.last_stamp = -1
 
     def add(self, topic: str, msg) -> list[SensorTick]:
-        role = SENSOR_TOPICS.get(topic)
+        role = self.roles.get(topic)
         if role is None:
             return []
         stamp = messages.stamp_nanoseconds(msg)
@@ -64,7 +64,7 @@ class TickAssembler:
         while self.partial:
             oldest = min(self.partial)
             parts = self.partial[oldest]
-            if len(parts) == len(SENSOR_TOPICS):
+            if len(parts) == len(self.roles):
                 ticks.append(self.build(oldest, parts))
             elif newest - oldest > self.horizon_ns:
                 self.dropped += 1
@@ -74,6 +74,11 @@ class TickAssembler:
             self.last_stamp = oldest
         return ticks
 
+    @property
+    def topics(self) -> tuple[str, ...]:
+        """The resolved names of the sensor topics a tick is made of."""
+        return tuple(self.roles)
+
     def skip_through(self, stamp_ns: int) -> None:
         """Ignore every message stamped at or before `stamp_ns` (some of those ticks' messages
         went elsewhere): the next tick is the first one entirely after it."""
@@ -82,8 +87,8 @@ class TickAssembler:
         self.last_stamp = max(self.last_stamp, int(stamp_ns))
 
     def build(self, stamp: int, parts: dict[str, object]) -> SensorTick:
-        q, v, _ = messages.robot_configuration(parts["odom"], parts["joints"], self.joint_names)
+        q, v, _ = messages.robot_state(parts["odom"], parts["joints"], self.joint_order)
         sf, gyro, orientation = messages.imu(parts["imu"])
         return SensorTick(t=stamp * 1e-9, stamp_ns=stamp, q=q, v=v,
-                          ft={"left": messages.wrench(parts["ft_left"]), "right": messages.wrench(parts["ft_right"])},
+                          ft={foot: messages.wrench(parts[foot]) for foot in names.FEET},
                           specific_force=sf, gyro=gyro, imu_orientation=orientation)

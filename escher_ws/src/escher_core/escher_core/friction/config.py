@@ -1,0 +1,63 @@
+"""The friction estimator's parameters (config/friction_estimator.yaml: defaults, units, ranges)
+as the core uses them: the defaults a request's unset fields take, the observer's filter settings."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+from escher_core.friction.cog_acceleration import imu_weight_from_setting
+from escher_core.friction.observer import ObserverConfig
+from escher_core.friction.run import EstimationRequest
+from escher_core.params import FromParameters
+
+
+@dataclass(frozen=True)
+class EstimatorConfig(FromParameters):
+    """Every field is a parameter of config/friction_estimator.yaml (descriptions and units there)."""
+
+    NODE: ClassVar[str] = "friction_estimator"
+
+    default_step_period: float
+    default_hold_time: float
+    default_max_tangential_force: float
+    timeout: float
+    ramp_down_time: float
+    force_cutoff_hz: float
+    dt: float
+    imu_weight: float
+    progress_rate: float
+    controller_node: str
+    probe_friction: float
+    sensor_timeout: float
+    tick_horizon: float
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        imu_weight_from_setting(self.imu_weight)     # -1 or [0, 1] (ValueError otherwise)
+
+    def observer(self, imu_weight_setting: float | None = None) -> ObserverConfig:
+        """The eq. 5.3 observer's settings; `imu_weight_setting` (-1 or [0, 1]) replaces the
+        parameter (a recorded run's setting)."""
+        setting = self.imu_weight if imu_weight_setting is None else imu_weight_setting
+        return ObserverConfig(dt=self.dt, force_cutoff_hz=self.force_cutoff_hz,
+                              imu_weight=imu_weight_from_setting(setting))
+
+    def request(self, hand: str, normal_force: float, step: float, step_period: float = 0.0,
+                hold_time: float = -1.0, max_tangential_force: float = 0.0, direction: str = "",
+                start_time: float = 0.0, fine_step: float = 0.0) -> EstimationRequest:
+        """An EstimateFriction request (the .srv's fields) with the defaults applied: a step_period
+        or max_tangential_force of 0, a negative hold_time or an empty direction selects the default
+        (the direction's is "y", thesis 5.4.1)."""
+        hold = hold_time if (hold_time >= 0 or math.isnan(hold_time)) else self.default_hold_time
+        return EstimationRequest(
+            hand=hand, normal_force=normal_force, step=step,
+            step_period=step_period if step_period != 0 else self.default_step_period, hold_time=hold,
+            max_tangential_force=max_tangential_force if max_tangential_force != 0 else self.default_max_tangential_force,
+            direction=direction or "y", timeout=self.timeout, ramp_down_time=self.ramp_down_time,
+            start_time=start_time, fine_step=fine_step)
+
+    def request_from_service(self, srv) -> EstimationRequest:
+        """request() from an EstimateFriction request message."""
+        return self.request(srv.hand, srv.normal_force, srv.step, srv.step_period, srv.hold_time,
+                            srv.max_tangential_force, srv.direction, srv.start_time, srv.fine_step)
