@@ -19,6 +19,7 @@ import time
 
 import numpy as np
 
+from escher_core import messages, topics
 from escher_core.control import MomentumController
 from escher_core.control.sim_loop import ClosedLoop
 from escher_core.sim.posture import HAND_ON_BOX
@@ -64,9 +65,9 @@ def bench_lockstep(sim_seconds: float, domain: int = 42) -> None:
         fallbacks = [0]
 
         def on_status(msg):
-            stamps.append((msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, time.monotonic()))
+            stamps.append((messages.stamp_seconds(msg), time.monotonic()))
             fallbacks[0] += int(msg.fallback)
-        node.create_subscription(ControllerStatus, "/momentum_controller/status", on_status,
+        node.create_subscription(ControllerStatus, topics.CONTROLLER_STATUS, on_status,
                                  QoSProfile(depth=100000, reliability=ReliabilityPolicy.RELIABLE))
         deadline = time.monotonic() + 120 + 20 * sim_seconds
         while time.monotonic() < deadline and (not stamps or stamps[-1][0] - stamps[0][0] < sim_seconds + 0.5):
@@ -101,7 +102,7 @@ def bench_tick(args) -> None:
     loop.hold(0.3)
     loop.handover()
     loop.run(0.5, before_tick=lambda k: ctrl.set_contact_weights({"right_hand": min(1.0, (k + 1) / 400)}))
-    ctrl.set_hand_wrench("right", [0.0, 0.0, 15.0])
+    ctrl.set_hand_wrench("right_hand", [0.0, 0.0, 15.0])
     loop.run(0.2)
 
     # instrument the three phases of a tick

@@ -30,6 +30,8 @@ from escher_bringup.commands.launch import graph_nodes  # noqa: E402
 from escher_bringup.graph import Graph  # noqa: E402
 from escher_ros.intake import IntakeThread, TakenByCaller  # noqa: E402
 
+from escher_core import messages, topics  # noqa: E402
+
 
 class SimClock:
     """The newest /clock (s), taken on its own thread."""
@@ -37,7 +39,7 @@ class SimClock:
     def __init__(self, node: Node) -> None:
         self.t = 0.0
         self.lock = threading.Lock()
-        sub = node.create_subscription(Clock, "/clock", lambda _m: None,
+        sub = node.create_subscription(Clock, topics.CLOCK, lambda _m: None,
                                        QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE),
                                        callback_group=TakenByCaller())
         self.intake = IntakeThread(node, [sub], self.on_clock, name="clock intake")
@@ -45,7 +47,7 @@ class SimClock:
 
     def on_clock(self, _topic: str, msg: Clock) -> None:
         with self.lock:
-            self.t = msg.clock.sec + msg.clock.nanosec * 1e-9
+            self.t = messages.time_seconds(msg.clock)
 
     def now(self) -> float:
         with self.lock:

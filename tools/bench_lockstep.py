@@ -22,12 +22,13 @@ import time
 
 import numpy as np
 import rclpy
-from escher_comms.comms_manager import float_array
+from escher_ros.conversions import float_array
 from escher_ros.intake import ReadyWaiter, take
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
+from escher_core import messages, topics
 from escher_core.sim.world import EscherWorld
 
 
@@ -56,7 +57,7 @@ def main() -> int:
     rclpy.init()
     node = rclpy.create_node("bench_controller")
     qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-    pub = node.create_publisher(JointState, "/comms_manager/effort_commands", qos)
+    pub = node.create_publisher(JointState, topics.EFFORT_COMMANDS, qos)
     arrivals: list[tuple[float, float]] = []   # (wall, sim)
     cpu = {}                                     # when -> (comms, controller) CPU time, s
     cmd = JointState(name=names)
@@ -66,11 +67,11 @@ def main() -> int:
         cmd.effort = float_array(kp * (target - q) - kd * qd)
         cmd.header.stamp = msg.header.stamp
         pub.publish(cmd)
-        arrivals.append((time.perf_counter(), msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9))
+        arrivals.append((time.perf_counter(), messages.stamp_seconds(msg)))
         if len(arrivals) == 1001:
             cpu["start"] = (cpu_seconds(comms.pid), time.process_time())
 
-    sub = node.create_subscription(JointState, "/joint_states", answer, qos)
+    sub = node.create_subscription(JointState, topics.JOINT_STATES, answer, qos)
     waiter, executor = ReadyWaiter(node, subscriptions=[sub]), SingleThreadedExecutor()
     executor.add_node(node)
     try:

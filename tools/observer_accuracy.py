@@ -17,20 +17,21 @@ import sys
 
 import numpy as np
 
+from escher_core import messages, topics
 from escher_core.bag import BagError, BagReader
-from escher_core.friction.cog_acceleration import imu_weight_from_setting
+from escher_core.friction.config import EstimatorConfig
 from escher_core.friction.offline import OfflineError, rerun
-from escher_core.friction.observer import ObserverConfig
 from escher_core.friction.run import DIRECTIONS
 from escher_core.model.robot_model import RobotModel
 
 
 def ground_truth(reader: BagReader, hand: str) -> np.ndarray:
-    """Rows (t s, f_x, f_y, f_z N) of /ground_truth/<hand>_hand/wrench (palm frame)."""
-    rows = [(m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, m.wrench.force.x, m.wrench.force.y,
-             m.wrench.force.z) for _, _, m in reader.messages([f"/ground_truth/{hand}_hand/wrench"])]
+    """Rows (t s, f_x, f_y, f_z N) of the recorded ground-truth wrench of `hand` (palm frame)."""
+    topic = topics.absolute(topics.ground_truth_hand(hand, "wrench"))
+    rows = [(messages.stamp_seconds(m), m.wrench.force.x, m.wrench.force.y, m.wrench.force.z)
+            for _, _, m in reader.messages([topic])]
     if not rows:
-        raise OfflineError(f"the bag has no /ground_truth/{hand}_hand/wrench: record with /ground_truth/*")
+        raise OfflineError(f"the bag has no {topic}: record with /{topics.GROUND_TRUTH}/*")
     return np.array(rows)
 
 
@@ -57,7 +58,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with BagReader(args.bag) as reader:
             for setting in args.imu_weight:
-                config = ObserverConfig(imu_weight=imu_weight_from_setting(setting))
+                config = EstimatorConfig.load().observer(setting)
                 run, rec = rerun(reader.messages_present, model, config)
                 e = errors(run, ground_truth(reader, rec.request.hand))
                 rms, worst = np.sqrt((e ** 2).mean(axis=0)), np.abs(e).max(axis=0)

@@ -1,27 +1,16 @@
 """bag_player: publishes a bag's messages with their recorded timing, and /clock from the bag's
 log times, so that nodes with use_sim_time run on the replay.
 
-Parameters
-- bag (string, required): rosbag2 directory or .mcap file.
-- rate (float, default 1.0): playback speed factor (2.0 = twice as fast).
-- start_offset (float, s, default 0.0): start this long after the bag's first message.
-- duration (float, s, default 0.0 = to the end): how much bag time to play.
-- topics (string[], default [] = all): topic names or fnmatch patterns to play.
-- loop (bool, default false): start again at the end (the /clock jumps back).
-- start_paused (bool, default false): wait for ~/resume (std_srvs/Trigger) before the first
-  message; ~/pause (Trigger) pauses again.
-- delay (float, s, default 0.5): wall time to wait after start-up (discovery) before playing.
-- wait_for_subscribers (bool, default false): before the first message, also wait until every
-  played topic has a matched subscriber (DDS discovery is asynchronous: a node that must see the
-  replay from its first message, such as a friction_estimator scheduled on a recorded start
-  tick, would otherwise miss what is published before it matched).
-- publish_clock (bool, default true; a recorded /clock is then not replayed), clock_period (float, s of wall time, default 0.01): /clock is
-  published before every message whose log time is newer, and every clock_period while waiting.
-- exit_when_done (bool, default true): exit 0 after the last message (when not looping).
-- qos_depth (int, default 10000): keep-last depth of the replayed volatile topics (10 s at 1 kHz:
-  a reliable subscriber that falls behind a fast replay loses nothing while its backlog is shorter).
-- ack_timeout (float, s of wall time, default 30.0): at the end, how long to wait for reliable
-  subscribers to take every message before the publishers go away.
+Parameters: config/bag_player.yaml (bag, rate, start_offset, duration, topics, loop,
+start_paused, delay, wait_for_subscribers, publish_clock, clock_period, exit_when_done,
+qos_depth, ack_timeout). With start_paused it waits for ~/resume (std_srvs/Trigger); ~/pause
+pauses again. wait_for_subscribers: DDS discovery is asynchronous, so a node that must see the
+replay from its first message (a friction_estimator scheduled on a recorded start tick) would
+otherwise miss what is published before it matched. /clock is published before every message
+whose log time is newer, and every clock_period while waiting; a recorded /clock is then not
+replayed. qos_depth: a reliable subscriber that falls behind a fast replay loses nothing while
+its backlog is shorter. At the end, reliable subscribers get ack_timeout s to take every message.
+A bag recorded with an older wire is replayed as today's (escher_core.bag.legacy).
 
 Messages are published as recorded (raw CDR, no re-encoding). Each topic is offered with the QoS
 from its recorded offered_qos_profiles (escher_core.bag.replay_qos): transient-local topics are
@@ -33,61 +22,48 @@ import sys
 import threading
 import time
 
-import rclpy
 from rclpy.duration import Duration
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 
+from escher_core import topics
 from escher_core.bag import BagError, BagReader, Pacer, playback_window, replay_qos
 from escher_bringup.bag_ros import message_class, stop_on_signals, to_rclpy_qos
+from escher_ros.conversions import time_from_ns
+from escher_ros.node_main import run_node
+from escher_ros.parameters import NodeParameters
+
+NODE = topics.BAG_PLAYER
 
 
 class BagPlayer(Node):
-    def __init__(self, stop: threading.Event) -> None:
-        super().__init__("bag_player")
-        p = self.declare_parameter
-        path = p("bag", "").value
-        self.rate = float(p("rate", 1.0).value)
-        self.start_offset = float(p("start_offset", 0.0).value)
-        self.duration = float(p("duration", 0.0).value)
-        topics = list(p("topics", [""]).value)
-        self.loop = bool(p("loop", False).value)
-        start_paused = bool(p("start_paused", False).value)
-        self.delay = float(p("delay", 0.5).value)
-        self.publish_clock = bool(p("publish_clock", True).value)
-        self.clock_period = float(p("clock_period", 0.01).value)
-        self.exit_when_done = bool(p("exit_when_done", True).value)
-        self.wait_for_subscribers = bool(p("wait_for_subscribers", False).value)
-        qos_depth = int(p("qos_depth", 10000).value)
-        self.ack_timeout = float(p("ack_timeout", 30.0).value)
-        self.stop = stop
-        if not path:
-            raise BagError("parameter bag is empty: give a rosbag2 directory or .mcap file")
-        if not self.rate > 0.0:
-            raise BagError(f"parameter rate must be > 0 (1.0 = recorded speed), got {self.rate}")
-        if qos_depth < 1:
-            raise BagError(f"parameter qos_depth must be >= 1, got {qos_depth}")
-        if not self.ack_timeout >= 0.0:
-            raise BagError(f"parameter ack_timeout must be >= 0 s, got {self.ack_timeout}")
-        if self.clock_period <= 0.0:
-            raise BagError(f"parameter clock_period must be > 0 s, got {self.clock_period}")
-        self.reader = BagReader(path)
-        info = self.reader.info()
-        try:
+    def __init__(self) -> None:
+        super().__init__(NODE)
+        self.stop = stop_on_signals()        # rclpy runs without its own signal handlers (run_node)
+        p = NodeParameters(self).values
+        self.rate, self.start_offset, self.duration = p["rate"], p["start_offset"], p["duration"]
+        self.loop, self.delay, self.publish_clock = p["loop"], p["delay"], p["publish_clock"]
+        self.clock_period, self.exit_when_done = p["clock_period"], p["exit_when_done"]
+        self.wait_for_subscribers, self.ack_timeout = p["wait_for_subscribers"], p["ack_timeout"]
+        if not p["bag"]:
+            raise ValueError("parameter bag is empty: give a rosbag2 directory or .mcap file")
+        try:                                 # a bag that cannot be played is a bad parameter (exit 2)
+            self.reader = BagReader(p["bag"])
+            info = self.reader.info()
             self.window = playback_window(info, self.start_offset, self.duration)
-        except ValueError as err:
-            raise BagError(f"bag {self.reader.path}: {err}") from None
-        self.topics = [t for t in topics if t] or None
-        selected = set(self.reader.topics_matching(self.topics))
+            self.topics = [t for t in p["topics"] if t] or None
+            selected = set(self.reader.topics_matching(self.topics))
+        except (BagError, ValueError) as err:
+            raise ValueError(str(err)) from None
+        qos_depth = p["qos_depth"]
+        start_paused = p["start_paused"]
         self.publishers_by_topic = {}
         for name, topic in info.topics.items():
             if name not in selected:
                 continue
-            if name == "/clock" and self.publish_clock:
+            if name == topics.CLOCK and self.publish_clock:
                 self.get_logger().info("not replaying the recorded /clock: publishing /clock "
                                        "from the log times (publish_clock:=false to replay it)")
                 continue
@@ -100,12 +76,12 @@ class BagPlayer(Node):
             self.publishers_by_topic[name] = self.create_publisher(cls, name, qos)
         self.play_topics = sorted(self.publishers_by_topic)
         self.clock_pub = self.create_publisher(
-            Clock, "/clock", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+            Clock, topics.CLOCK, QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
         self.resume_event = threading.Event()
         if not start_paused:
             self.resume_event.set()
-        self.create_service(Trigger, "~/resume", self.on_resume)
-        self.create_service(Trigger, "~/pause", self.on_pause)
+        self.create_service(Trigger, topics.private(NODE, topics.PLAYER_RESUME), self.on_resume)
+        self.create_service(Trigger, topics.private(NODE, topics.PLAYER_PAUSE), self.on_pause)
         self.pacer: Pacer | None = None
         self.published = 0
         self.failed = False
@@ -131,9 +107,7 @@ class BagPlayer(Node):
         return resp
 
     def _publish_clock(self, t_ns: int) -> None:
-        msg = Clock()
-        msg.clock.sec, msg.clock.nanosec = divmod(int(t_ns), 1_000_000_000)
-        self.clock_pub.publish(msg)
+        self.clock_pub.publish(Clock(clock=time_from_ns(t_ns)))
 
     def _wait_until(self, t_ns: int) -> bool:
         """Sleep until the message at bag time t_ns is due, publishing /clock meanwhile;
@@ -207,39 +181,31 @@ class BagPlayer(Node):
                 return
 
 
+    def spin(self, executor) -> int:
+        """Play on a thread until done or stopped (SIGINT, SIGTERM); 1 if the playback failed."""
+        worker = threading.Thread(target=self.play, name="bag_player", daemon=True)
+        worker.start()
+        try:
+            while not self.stop.is_set():
+                executor.spin_once(timeout_sec=0.05)
+        finally:
+            self.stop.set()
+            self.resume_event.set()  # release a paused playback thread
+            worker.join(timeout=2.0)
+            # let reliable subscribers take the last samples before the publishers go away: a
+            # subscriber working off a backlog (a replay faster than it can process) would lose it
+            deadline = time.monotonic() + self.ack_timeout
+            for topic, pub in self.publishers_by_topic.items():
+                left = max(0.0, deadline - time.monotonic())
+                if not pub.wait_for_all_acked(Duration(seconds=left)):
+                    self.get_logger().warn(f"{topic}: a subscriber had not taken every message after "
+                                           f"{self.ack_timeout:.0f} s; unacknowledged messages are lost")
+            self.reader.close()
+        return 1 if self.failed else 0
+
+
 def main(argv: list[str] | None = None) -> int:
-    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
-    stop = stop_on_signals()
-    try:
-        node = BagPlayer(stop)
-    except BagError as err:
-        print(f"bag_player: error: {err}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 1
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    worker = threading.Thread(target=node.play, name="bag_player", daemon=True)
-    worker.start()
-    try:
-        while not stop.is_set():
-            executor.spin_once(timeout_sec=0.05)
-    finally:
-        stop.set()
-        node.resume_event.set()  # release a paused playback thread
-        worker.join(timeout=2.0)
-        # let reliable subscribers take the last samples before the publishers go away: a
-        # subscriber working off a backlog (a replay faster than it can process) would lose it
-        deadline = time.monotonic() + node.ack_timeout
-        for topic, pub in node.publishers_by_topic.items():
-            left = max(0.0, deadline - time.monotonic())
-            if not pub.wait_for_all_acked(Duration(seconds=left)):
-                node.get_logger().warn(f"{topic}: a subscriber had not taken every message after "
-                                       f"{node.ack_timeout:.0f} s; unacknowledged messages are lost")
-        node.reader.close()
-        executor.remove_node(node)
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 1 if node.failed else 0
+    return run_node(NODE, BagPlayer, argv, signals=False, spin=lambda node, executor: node.spin(executor))
 
 
 if __name__ == "__main__":

@@ -1,18 +1,11 @@
 """bag_recorder: records chosen topics to a ROS 2 MCAP bag (escher_core.bag.BagWriter).
 
-Parameters
-- topics (string[]): topic names or fnmatch patterns ('/ground_truth/*'); default DEFAULT_TOPICS.
-  A topic is subscribed as soon as a publisher of it appears (checked every discovery_period).
-- output (string): the bag directory to create (must not exist); default escher_<UTC time>.
-- depth (int, default 10000): keep-last history of each subscription, so that a slow writer never
-  drops a message (the DDS reader acknowledges samples into this history).
-- discovery_period (float, s, default 0.2): wall-clock period of the topic discovery.
-
-- log_time (string, default "receive"): "receive" = this node's ROS clock at receipt (sim time
-  with use_sim_time:=true, as the graph runs; wall time otherwise), the rosbag2 convention;
-  "header" = the message's header.stamp for types whose first field is a std_msgs/Header
-  (deterministic in lockstep: the sim tick the message belongs to), receipt time for the others
-  and for messages with a zero stamp.
+Parameters: config/bag_recorder.yaml (topics, output, depth, discovery_period, log_time). The
+default topics are escher_core.topics.RECORDED, resolved in the recorder's namespace. A topic is
+subscribed as soon as a publisher of it appears (checked every discovery_period); each
+subscription keeps `depth` messages, so that a slow writer never drops one (the DDS reader
+acknowledges samples into this history). log_time "header" stamps a message by its
+header.stamp (deterministic in lockstep: the sim tick it belongs to).
 
 Messages are taken as raw CDR (subscription raw=True) and written unchanged: no re-encoding. The publishers' offered QoS are
 stored per topic. Messages that DDS reports lost (the subscription's message_lost event, e.g. a
@@ -24,49 +17,37 @@ from __future__ import annotations
 
 import fnmatch
 import json
-import struct
 import sys
 import time
 from datetime import datetime, timezone
 
-import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.signals import SignalHandlerOptions
 
+from escher_core import messages, topics
 from escher_core.bag import BagError, BagWriter, record_qos
 from escher_bringup.bag_ros import message_class, stop_on_signals, to_bag_qos, to_rclpy_qos
+from escher_ros.node_main import run_node
+from escher_ros.parameters import NodeParameters
 
-DEFAULT_TOPICS = [
-    "/joint_states", "/left_ankle_ft/wrench", "/right_ankle_ft/wrench", "/pelvis_imu/imu",
-    "/pelvis/odom", "/comms_manager/effort_commands", "/motion_manager/state",
-    "/momentum_controller/status", "/friction_estimator/progress", "/friction_estimator/result",
-    "/ground_truth/*",
-]
-LOG_TIMES = ("receive", "header")
+NODE = topics.BAG_RECORDER
 DRAIN_QUIET = 0.3   # s without a message before the bag is closed after a stop signal
 DRAIN_MAX = 5.0     # s at most spent draining
 
 
 class BagRecorder(Node):
     def __init__(self) -> None:
-        super().__init__("bag_recorder")
-        self.patterns = list(self.declare_parameter("topics", DEFAULT_TOPICS).value)
-        default_out = "escher_" + datetime.now(timezone.utc).strftime("%Y%m%d_%H%M%S")
-        self.output = self.declare_parameter("output", default_out).value
-        self.depth = int(self.declare_parameter("depth", 10000).value)
-        period = float(self.declare_parameter("discovery_period", 0.2).value)
-        self.log_time = self.declare_parameter("log_time", "receive").value
-        if self.log_time not in LOG_TIMES:
-            raise BagError(f"parameter log_time is {self.log_time!r}; accepted: "
-                           + ", ".join(LOG_TIMES))
-        if not self.patterns:
-            raise BagError("parameter topics is empty: give at least one topic or pattern")
-        if self.depth < 1:
-            raise BagError(f"parameter depth must be >= 1, got {self.depth}")
-        self.writer = BagWriter(self.output)
+        super().__init__(NODE)
+        self.stop = stop_on_signals()        # rclpy runs without its own signal handlers (run_node)
+        p = NodeParameters(self).values
+        self.patterns = p["topics"] or [topics.absolute(t, self.get_namespace()) for t in topics.RECORDED]
+        self.output = p["output"] or "escher_" + datetime.now(timezone.utc).strftime("%Y%m%d_%H%M%S")
+        self.depth, period, self.log_time = p["depth"], p["discovery_period"], p["log_time"]
+        try:
+            self.writer = BagWriter(self.output)
+        except BagError as err:      # e.g. the output exists: a bad parameter (exit 2)
+            raise ValueError(str(err)) from None
         self.subscriptions_by_topic: dict[str, object] = {}
         self.skipped: set[str] = set()
         self.lost: dict[str, int] = {}
@@ -113,9 +94,7 @@ class BagRecorder(Node):
 
         def on_message(data: bytes) -> None:
             if stamped and len(data) >= 12:
-                # CDR: 4-byte encapsulation, then Header.stamp = int32 sec, uint32 nanosec
-                sec, nsec = struct.unpack_from("<iI" if data[1] else ">iI", data, 4)
-                t = sec * 1_000_000_000 + nsec
+                t = messages.cdr_header_stamp_nanoseconds(data)
                 if t <= 0:  # an unstamped message: its receipt time
                     t = clock.now().nanoseconds
             else:
@@ -139,32 +118,22 @@ class BagRecorder(Node):
                                f"lost: {sum(self.lost.values())})")
 
 
+    def spin(self, executor) -> None:
+        """Record until SIGINT or SIGTERM; then take what DDS already holds, until quiet; close."""
+        try:
+            while not self.stop.is_set():
+                executor.spin_once(timeout_sec=0.1)
+            t_stop = time.monotonic()
+            self.last_message = t_stop
+            while (time.monotonic() - self.last_message < DRAIN_QUIET
+                   and time.monotonic() - t_stop < DRAIN_MAX):
+                executor.spin_once(timeout_sec=0.05)
+        finally:
+            self.close()
+
+
 def main(argv: list[str] | None = None) -> int:
-    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
-    stop = stop_on_signals()
-    try:
-        node = BagRecorder()
-    except BagError as err:
-        print(f"bag_recorder: error: {err}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 1
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
-        while not stop.is_set():
-            executor.spin_once(timeout_sec=0.1)
-        # drain: take what DDS already holds, until quiet
-        t_stop = time.monotonic()
-        node.last_message = t_stop
-        while (time.monotonic() - node.last_message < DRAIN_QUIET
-               and time.monotonic() - t_stop < DRAIN_MAX):
-            executor.spin_once(timeout_sec=0.05)
-    finally:
-        node.close()
-        executor.remove_node(node)
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(NODE, BagRecorder, argv, signals=False, spin=lambda node, executor: node.spin(executor))
 
 
 if __name__ == "__main__":

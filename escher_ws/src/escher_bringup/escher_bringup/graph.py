@@ -2,7 +2,8 @@
 
 There is no ros2 launch on PyPI; `Graph` starts each node executable as its own process with
 `--ros-args` parameters, prefixes and collects their output, and stops them all on exit
-(SIGINT first, as ros2 launch does, then SIGKILL).
+(SIGINT first, as ros2 launch does, then SIGKILL). Each node takes its defaults from its own
+definition file (config/<node>.yaml); a NodeSpec's params override them.
 """
 from __future__ import annotations
 
@@ -14,22 +15,21 @@ import threading
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from escher_core import paths
+from escher_core import paths, topics
 
 # node name -> python module with main()
 NODES = {
-    "comms_manager": "escher_comms.comms_manager",
-    "momentum_controller": "escher_control.momentum_controller",
-    "motion_manager": "escher_motion.motion_manager",
-    "friction_estimator": "escher_friction.friction_estimator",
-    "bag_recorder": "escher_bringup.bag_recorder",
+    topics.COMMS_MANAGER: "escher_comms.comms_manager",
+    topics.MOMENTUM_CONTROLLER: "escher_control.momentum_controller",
+    topics.MOTION_MANAGER: "escher_motion.motion_manager",
+    topics.FRICTION_ESTIMATOR: "escher_friction.friction_estimator",
+    topics.BAG_RECORDER: "escher_bringup.bag_recorder",
 }
 
 
-def ros_args(params: dict, params_file: Path | None = None) -> list[str]:
+def ros_args(params: dict) -> list[str]:
+    """`--ros-args -p key:=value ...` of a parameter dict (lists as YAML lists)."""
     args = ["--ros-args"]
-    if params_file is not None and params_file.is_file():
-        args += ["--params-file", str(params_file)]
     for key, value in params.items():
         if isinstance(value, bool):
             value = "true" if value else "false"
@@ -62,8 +62,7 @@ class Graph:
     def command(self, spec: NodeSpec) -> list[str]:
         if spec.name not in NODES:
             raise ValueError(f"unknown node '{spec.name}' (known: {', '.join(NODES)})")
-        params_file = paths.config(f"{spec.name}.yaml")
-        return [sys.executable, "-m", NODES[spec.name]] + ros_args(spec.params, params_file)
+        return [sys.executable, "-m", NODES[spec.name]] + ros_args(spec.params)
 
     def start(self) -> "Graph":
         self.log_dir.mkdir(parents=True, exist_ok=True)
@@ -95,7 +94,7 @@ class Graph:
 
     def stop(self, timeout: float = 15.0) -> None:
         # the recorder last, so that it records the others' final messages
-        order = sorted(self.procs, key=lambda n: n == "bag_recorder")
+        order = sorted(self.procs, key=lambda n: n == topics.BAG_RECORDER)
         for name in order:
             proc = self.procs[name]
             if proc.poll() is None:

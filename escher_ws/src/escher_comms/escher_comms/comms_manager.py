@@ -8,11 +8,12 @@ measures it). Until a controller has sent a valid command, or while joint hold i
 robot is held by joint PD to the nominal stance (stand-prep) and the loop does not wait. A controller that falls silent for
 `command_timeout` s (wall time) is dropped with a warning and the robot goes back to joint hold.
 
-Topics (published): /clock, /joint_states, /left_ankle_ft/wrench, /right_ankle_ft/wrench,
-/pelvis_imu/imu, /pelvis/odom, /ground_truth/{left,right}_hand/wrench, .../slip_velocity,
-.../sliding, /ground_truth/com (for tests and plots only).
-Subscribed: /comms_manager/effort_commands (sensor_msgs/JointState: name + effort).
+Names (escher_core.topics, relative; /clock absolute): published /clock, joint_states,
+left_ankle_ft/wrench, right_ankle_ft/wrench, pelvis_imu/imu, pelvis/odom,
+ground_truth/{left,right}_hand/{wrench,slip_velocity,sliding}, ground_truth/com (for tests and
+plots only). Subscribed: ~/effort_commands (sensor_msgs/JointState: name + effort).
 Services: ~/apply_wrench (escher_interfaces/ApplyWrench), ~/set_joint_hold (std_srvs/SetBool).
+Parameters: config/comms_manager.yaml.
 
 Speed (the lockstep loop is serial with the controller): the wait for a command blocks on an rcl
 wait set of the command subscription, the executor is spun only when a service request waits,
@@ -20,7 +21,6 @@ messages are built once and refilled, and a topic nobody subscribes to is not wr
 """
 from __future__ import annotations
 
-import array
 import dataclasses
 import math
 import sys
@@ -28,7 +28,6 @@ import time
 
 import numpy as np
 import rclpy
-from builtin_interfaces.msg import Time
 from escher_interfaces.srv import ApplyWrench
 from geometry_msgs.msg import PointStamped, Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
@@ -40,38 +39,24 @@ from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Bool, Header
 from std_srvs.srv import SetBool
 
+from builtin_interfaces.msg import Time
+
+from escher_core import messages, topics
+from escher_core.model import names
 from escher_core.sim.scenario import Scenario, load_scenario
 from escher_core.sim.world import EscherWorld
+from escher_ros.conversions import fill_quaternion, fill_vector, fill_wrench, float_array, time_from_seconds
 from escher_ros.intake import ReadyWaiter, take
 from escher_ros.node_main import run_node
+from escher_ros.parameters import NodeParameters
+
+NODE = topics.COMMS_MANAGER
 
 # reliable with 1 s of history at 1 kHz: a subscriber held up by machine load (the bag recorder)
 # gets the messages resent instead of losing them
 SENSOR_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                         depth=1000, durability=DurabilityPolicy.VOLATILE)
 COMMAND_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
-HANDS = ("left", "right")
-
-
-def to_time(t: float) -> Time:
-    """Sim time t (s) as builtin_interfaces/Time, rounded to the nanosecond."""
-    ns = int(round(t * 1e9))
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
-
-
-def fill_vector(target, values) -> None:
-    target.x, target.y, target.z = (float(values[0]), float(values[1]), float(values[2]))
-
-
-def fill_quaternion(target, xyzw) -> None:
-    target.x, target.y, target.z, target.w = (float(v) for v in xyzw)
-
-
-def float_array(values: np.ndarray) -> array.array:
-    """values as array.array('d'): a message's float64 sequence takes it without a per-element check."""
-    out = array.array("d")
-    out.frombytes(np.ascontiguousarray(values, dtype=float).tobytes())
-    return out
 
 
 def publish_if_heard(publisher, msg) -> None:
@@ -98,34 +83,13 @@ def scenario_with_overrides(p: dict) -> Scenario:
 
 class CommsManager(Node):
     def __init__(self) -> None:
-        super().__init__("comms_manager")
-        self.declare_parameter("scenario", "box")
-        self.declare_parameter("gui", False)
-        self.declare_parameter("physics_rate", 1000.0)   # Hz
-        self.declare_parameter("control_rate", 1000.0)   # Hz; sensors are published at this rate
-        self.declare_parameter("lockstep", True)
-        self.declare_parameter("command_timeout", 1.0)   # s of wall time before the controller is dropped
-        self.declare_parameter("joint_hold", False)      # force stand-prep joint hold
-        # PyBullet solver iterations with the box (stick-slip): 100 holds the stick limit to 0.04%
-        # (tests/test_stick_slip.py measures 200: 0.02%) at about twice the speed of 200
-        self.declare_parameter("solver_iterations", 100)
-        self.declare_parameter("box_mu_s", 0.0)           # > 0 overrides the scenario's box mu_s
-        self.declare_parameter("box_mu_k", 0.0)           # > 0 overrides the scenario's box mu_k
-        self.declare_parameter("duration", 0.0)          # s of sim time to run; 0 runs until shutdown
-        self.declare_parameter("ground_truth_rate", 100.0)  # Hz (at most the control rate)
-        self.declare_parameter("service_rate", 50.0)     # Hz of sim time at which services are served
-        # Hz of sim time (at most the control rate): every node with use_sim_time takes each /clock
-        # through its executor (0.2-0.9 ms of CPU apiece, tools/bench_graph.py); the nodes time
-        # their work by the sensor stamps, so ROS time only needs this resolution
-        self.declare_parameter("clock_rate", 100.0)
-        p = {name: self.get_parameter(name).value for name in
-             ("scenario", "gui", "physics_rate", "control_rate", "lockstep", "command_timeout",
-              "joint_hold", "duration", "ground_truth_rate", "service_rate", "box_mu_s", "box_mu_k", "solver_iterations", "clock_rate")}
-        if p["physics_rate"] <= 0 or p["control_rate"] <= 0 or p["control_rate"] > p["physics_rate"]:
-            raise ValueError(f"need 0 < control_rate <= physics_rate, got control_rate={p['control_rate']} "
+        super().__init__(NODE)
+        # clock_rate: every node with use_sim_time takes each /clock through its executor (0.2-0.9 ms
+        # of CPU apiece, tools/bench_graph.py); the nodes time their work by the sensor stamps
+        p = NodeParameters(self).values
+        if p["control_rate"] > p["physics_rate"]:
+            raise ValueError(f"need control_rate <= physics_rate, got control_rate={p['control_rate']} "
                              f"physics_rate={p['physics_rate']}")
-        if not p["clock_rate"] > 0:
-            raise ValueError(f"need clock_rate > 0 Hz (at most control_rate), got {p['clock_rate']}")
         self.params = p
         self.world = EscherWorld(scenario_with_overrides(p), gui=p["gui"], physics_rate=p["physics_rate"],
                                  solver_iterations=int(p["solver_iterations"]) or None)
@@ -139,21 +103,20 @@ class CommsManager(Node):
         self.last_efforts: np.ndarray | None = None
         self.rejected = 0
 
-        self.pub_clock = self.create_publisher(Clock, "/clock", SENSOR_QOS)
-        self.pub_joints = self.create_publisher(JointState, "/joint_states", SENSOR_QOS)
-        self.pub_ft = {s: self.create_publisher(WrenchStamped, f"/{s}_ankle_ft/wrench", SENSOR_QOS)
-                       for s in ("left", "right")}
-        self.pub_imu = self.create_publisher(Imu, "/pelvis_imu/imu", SENSOR_QOS)
-        self.pub_odom = self.create_publisher(Odometry, "/pelvis/odom", SENSOR_QOS)
-        self.pub_gt_wrench = {h: self.create_publisher(WrenchStamped, f"/ground_truth/{h}_hand/wrench", SENSOR_QOS)
-                              for h in HANDS}
-        self.pub_gt_slip = {h: self.create_publisher(Vector3Stamped, f"/ground_truth/{h}_hand/slip_velocity",
-                                                     SENSOR_QOS) for h in HANDS}
-        self.pub_gt_sliding = {h: self.create_publisher(Bool, f"/ground_truth/{h}_hand/sliding", SENSOR_QOS)
-                               for h in HANDS}
-        self.pub_gt_com = self.create_publisher(PointStamped, "/ground_truth/com", SENSOR_QOS)
+        self.pub_clock = self.create_publisher(Clock, topics.CLOCK, SENSOR_QOS)
+        self.pub_joints = self.create_publisher(JointState, topics.JOINT_STATES, SENSOR_QOS)
+        self.pub_ft = {f: self.create_publisher(WrenchStamped, topics.ANKLE_FT[f], SENSOR_QOS) for f in names.FEET}
+        self.pub_imu = self.create_publisher(Imu, topics.IMU, SENSOR_QOS)
+        self.pub_odom = self.create_publisher(Odometry, topics.ODOMETRY, SENSOR_QOS)
+        self.pub_gt_wrench = {h: self.create_publisher(WrenchStamped, topics.ground_truth_hand(h, "wrench"),
+                                                       SENSOR_QOS) for h in names.HANDS}
+        self.pub_gt_slip = {h: self.create_publisher(Vector3Stamped, topics.ground_truth_hand(h, "slip_velocity"),
+                                                     SENSOR_QOS) for h in names.HANDS}
+        self.pub_gt_sliding = {h: self.create_publisher(Bool, topics.ground_truth_hand(h, "sliding"), SENSOR_QOS)
+                               for h in names.HANDS}
+        self.pub_gt_com = self.create_publisher(PointStamped, topics.GROUND_TRUTH_COM, SENSOR_QOS)
         # taken directly in the loop (poll_commands): far cheaper than an executor spin per tick
-        self.command_sub = self.create_subscription(JointState, "/comms_manager/effort_commands",
+        self.command_sub = self.create_subscription(JointState, topics.private(NODE, topics.EFFORT_COMMANDS),
                                                     self.on_command, COMMAND_QOS)
         self.command_waiter = ReadyWaiter(self, subscriptions=[self.command_sub])
         self.make_messages()
@@ -161,8 +124,8 @@ class CommsManager(Node):
         self.spin_every = self.ticks_per_period(p["service_rate"])
         self.clock_every = self.ticks_per_period(p["clock_rate"])
         self.tick = 0
-        self.create_service(ApplyWrench, "~/apply_wrench", self.on_apply_wrench)
-        self.create_service(SetBool, "~/set_joint_hold", self.on_set_joint_hold)
+        self.create_service(ApplyWrench, topics.private(NODE, topics.APPLY_WRENCH), self.on_apply_wrench)
+        self.create_service(SetBool, topics.private(NODE, topics.SET_JOINT_HOLD), self.on_set_joint_hold)
         # the executor is spun only when a request (ours or a parameter service's) is waiting, and
         # once per second of sim time for the rest (QoS event callbacks)
         self.service_waiter = ReadyWaiter(self, services=self.services)
@@ -182,8 +145,7 @@ class CommsManager(Node):
             self.rejected += 1
             self.get_logger().warn(f"effort command dropped: {reason}", throttle_duration_sec=1.0)
             return
-        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-        self.pending[stamp] = efforts
+        self.pending[messages.stamp_nanoseconds(msg)] = efforts
         self.last_command_wall = time.monotonic()
         if not self.controller_active and not self.forced_hold:
             self.controller_active = True
@@ -239,16 +201,16 @@ class CommsManager(Node):
     def make_messages(self) -> None:
         """The published messages, built once (frame ids, joint names); each tick refills them."""
         self.msg_clock = Clock()
-        self.msg_odom = Odometry(header=Header(frame_id="world"), child_frame_id="pelvis")
-        self.msg_ft = {s: WrenchStamped(header=Header(frame_id=f"{s[0]}_ankle_ft")) for s in ("left", "right")}
-        self.msg_imu = Imu(header=Header(frame_id="pelvis_imu"))
+        self.msg_odom = Odometry(header=Header(frame_id=names.WORLD_FRAME), child_frame_id=names.BASE_FRAME)
+        self.msg_ft = {f: WrenchStamped(header=Header(frame_id=names.ANKLE_FT_FRAMES[f])) for f in names.FEET}
+        self.msg_imu = Imu(header=Header(frame_id=names.IMU_FRAME))
         self.msg_joints = JointState(name=self.joint_names)
-        self.msg_gt_wrench = {h: WrenchStamped(header=Header(frame_id=f"{h[0]}_palm")) for h in HANDS}
-        self.msg_gt_slip = {h: Vector3Stamped(header=Header(frame_id=f"{h[0]}_palm")) for h in HANDS}
-        self.msg_gt_com = PointStamped(header=Header(frame_id="world"))
+        self.msg_gt_wrench = {h: WrenchStamped(header=Header(frame_id=names.CONTACT_FRAMES[h])) for h in names.HANDS}
+        self.msg_gt_slip = {h: Vector3Stamped(header=Header(frame_id=names.CONTACT_FRAMES[h])) for h in names.HANDS}
+        self.msg_gt_com = PointStamped(header=Header(frame_id=names.WORLD_FRAME))
 
     def publish_sensors(self) -> None:
-        t = to_time(self.world.time)
+        t = time_from_seconds(self.world.time)
         if self.tick % self.clock_every == 0:
             self.msg_clock.clock = t
             publish_if_heard(self.pub_clock, self.msg_clock)
@@ -263,13 +225,11 @@ class CommsManager(Node):
         fill_vector(odom.twist.twist.angular, v[3:6])
         publish_if_heard(self.pub_odom, odom)
 
-        for side in ("left", "right"):
-            force, torque = self.world.ankle_wrench(side)
-            msg = self.msg_ft[side]
+        for foot in names.FEET:
+            msg = self.msg_ft[foot]
             msg.header.stamp = t
-            fill_vector(msg.wrench.force, force)
-            fill_vector(msg.wrench.torque, torque)
-            publish_if_heard(self.pub_ft[side], msg)
+            fill_wrench(msg.wrench, *self.world.ankle_wrench(names.SIDE_OF[foot]))
+            publish_if_heard(self.pub_ft[foot], msg)
 
         reading = self.world.imu()
         imu = self.msg_imu
@@ -294,12 +254,11 @@ class CommsManager(Node):
 
     def publish_ground_truth(self, t: Time) -> None:
         truth = self.world.ground_truth()
-        for hand in HANDS:
-            palm = truth.palms[hand]
+        for hand in names.HANDS:
+            palm = truth.palms[names.SIDE_OF[hand]]
             w = self.msg_gt_wrench[hand]
             w.header.stamp = t
-            fill_vector(w.wrench.force, palm.force)
-            fill_vector(w.wrench.torque, palm.torque)
+            fill_wrench(w.wrench, palm.force, palm.torque)
             publish_if_heard(self.pub_gt_wrench[hand], w)
             s = self.msg_gt_slip[hand]
             s.header.stamp = t
@@ -368,7 +327,7 @@ class CommsManager(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    return run_node("comms_manager", CommsManager, argv, spin=lambda node, executor: node.run(executor))
+    return run_node(NODE, CommsManager, argv, spin=lambda node, executor: node.run(executor))
 
 
 if __name__ == "__main__":

@@ -3,18 +3,20 @@
 A thin adapter around escher_core.control.MomentumController.  One QP per /joint_states message;
 the answer is published with the joint state's stamp (the comms manager's lockstep waits for it).
 
+Names: escher_core.topics (relative; the node's own are private, ~/).
 Subscribed:
-  /joint_states                    sensor_msgs/JointState (joint angles, rates; by name)
-  /pelvis/odom                     nav_msgs/Odometry, REP 105: pose of `pelvis` in `world`, twist in
+  joint_states                     sensor_msgs/JointState (joint angles, rates; by name)
+  pelvis/odom                      nav_msgs/Odometry, REP 105: pose of `pelvis` in `world`, twist in
                                    the child frame `pelvis` (= Pinocchio's free-flyer velocity)
-  /motion_manager/contact_set      escher_interfaces/ContactSet (transient local): contacts + weights
-  /motion_manager/controller_active std_msgs/Bool (transient local): false = joint hold
-  /motion_manager/hand_task_weights ContactSet (transient local): hand contact task weight scales
-  /motion_manager/hand_wrench      escher_interfaces/HandWrenchSetpoint (transient local)
-  /friction_estimator/hand_wrench  escher_interfaces/HandWrenchSetpoint (volatile)
+  motion_manager/contact_set       escher_interfaces/ContactSet (transient local): contacts + weights
+  motion_manager/controller_active std_msgs/Bool (transient local): false = joint hold
+  motion_manager/hand_task_weights ContactSet (transient local): hand contact task weight scales
+  motion_manager/hand_wrench       escher_interfaces/HandWrenchSetpoint (transient local)
+  friction_estimator/hand_wrench   escher_interfaces/HandWrenchSetpoint (volatile)
+  ~/posture_target, ~/com_target   joint teleop (JointState name + position), CoM shift (PointStamped)
 Published:
-  /comms_manager/effort_commands   sensor_msgs/JointState (name + effort), stamp = the joint state's
-  /momentum_controller/status      escher_interfaces/ControllerStatus
+  comms_manager/effort_commands    sensor_msgs/JointState (name + effort), stamp = the joint state's
+  ~/status                         escher_interfaces/ControllerStatus
 Parameters: config/momentum_controller.yaml (all dotted names, e.g. friction.right_hand); every one
 can be changed at run time through the standard parameter services and is used from the next tick.
 
@@ -43,22 +45,26 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool
 
+from escher_core import messages, topics
 from escher_core.control import ControllerConfig, MomentumController
+from escher_core.model import names
+from escher_ros.conversions import fill_vector, fill_wrench
 from escher_ros.intake import IntakeThread, TakenByCaller, serialized, take, taken_by_intake
 from escher_ros.node_main import run_node
 
 RELIABLE = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
 LATCHED = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=2,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+NODE = topics.MOMENTUM_CONTROLLER
 
 
-def _stamp_s(stamp) -> float:
-    return stamp.sec + stamp.nanosec * 1e-9
+def private(name: str) -> str:
+    return topics.private(NODE, name)
 
 
 class MomentumControllerNode(Node):
     def __init__(self) -> None:
-        super().__init__("momentum_controller")
+        super().__init__(NODE)
         defaults = ControllerConfig.from_yaml()
         for name, value in defaults.flat().items():
             self.declare_parameter(name, value)
@@ -66,7 +72,7 @@ class MomentumControllerNode(Node):
         self.ctrl = MomentumController(config=ControllerConfig.from_flat(flat))
         self.add_on_set_parameters_callback(self.on_set_parameters)
         self.names = list(self.ctrl.model.joint_names)
-        self._js_index: tuple[tuple[str, ...], np.ndarray] | None = None
+        self.joint_order = messages.JointOrder(self.names)
         self.odom: Odometry | None = None
         self.first_stamp: float | None = None
         self.last_t = 0.0
@@ -75,31 +81,29 @@ class MomentumControllerNode(Node):
         self.took_over = False
         self.start_wall = time.monotonic()
 
-        self.pub_effort = self.create_publisher(JointState, "/comms_manager/effort_commands", RELIABLE)
-        self.pub_status = self.create_publisher(ControllerStatus, "~/status", RELIABLE)
+        self.pub_effort = self.create_publisher(JointState, topics.EFFORT_COMMANDS, RELIABLE)
+        self.pub_status = self.create_publisher(ControllerStatus, private(topics.CONTROLLER_STATUS), RELIABLE)
         # the 1 kHz inputs are taken on the intake thread, which runs the tick (escher_ros.intake:
         # no executor cost per message); the rest arrive through the executor, under the same lock
         self.lock = threading.Lock()
         direct = TakenByCaller()
-        self.odom_sub = self.create_subscription(Odometry, "/pelvis/odom", taken_by_intake, RELIABLE,
+        self.odom_sub = self.create_subscription(Odometry, topics.ODOMETRY, taken_by_intake, RELIABLE,
                                                  callback_group=direct)
-        fast = [self.odom_sub,
-                self.create_subscription(JointState, "/joint_states", taken_by_intake, RELIABLE,
-                                         callback_group=direct),
-                self.create_subscription(HandWrenchSetpoint, "/friction_estimator/hand_wrench", taken_by_intake,
+        self.joints_sub = self.create_subscription(JointState, topics.JOINT_STATES, taken_by_intake, RELIABLE,
+                                                   callback_group=direct)
+        fast = [self.odom_sub, self.joints_sub,
+                self.create_subscription(HandWrenchSetpoint, topics.ESTIMATOR_HAND_WRENCH, taken_by_intake,
                                          RELIABLE, callback_group=direct)]
         locked = functools.partial(serialized, self.lock)
         self.intake = IntakeThread(self, fast, locked(self.on_fast_message), name="controller tick",
                                    consequence="no more commands (the comms manager falls back to joint hold)")
-        self.create_subscription(ContactSet, "/motion_manager/contact_set", locked(self.on_contact_set), LATCHED)
-        self.create_subscription(Bool, "/motion_manager/controller_active", locked(self.on_mm_active), LATCHED)
-        self.create_subscription(ContactSet, "/motion_manager/hand_task_weights", locked(self.on_task_weights),
-                                 LATCHED)
-        self.create_subscription(HandWrenchSetpoint, "/motion_manager/hand_wrench", locked(self.on_hand_wrench),
-                                 LATCHED)
+        self.create_subscription(ContactSet, topics.CONTACT_SET, locked(self.on_contact_set), LATCHED)
+        self.create_subscription(Bool, topics.CONTROLLER_ACTIVE, locked(self.on_mm_active), LATCHED)
+        self.create_subscription(ContactSet, topics.HAND_TASK_WEIGHTS, locked(self.on_task_weights), LATCHED)
+        self.create_subscription(HandWrenchSetpoint, topics.MOTION_HAND_WRENCH, locked(self.on_hand_wrench), LATCHED)
         # joint teleop (the manipulation state's posture input) and CoM shifts (thesis 4.4)
-        self.create_subscription(JointState, "~/posture_target", locked(self.on_posture_target), RELIABLE)
-        self.create_subscription(PointStamped, "~/com_target", locked(self.on_com_target), RELIABLE)
+        self.create_subscription(JointState, private(topics.POSTURE_TARGET), locked(self.on_posture_target), RELIABLE)
+        self.create_subscription(PointStamped, private(topics.COM_TARGET), locked(self.on_com_target), RELIABLE)
         self.intake.start()
         self.get_logger().info(f"momentum controller ready ({len(self.names)} joints); taking over from joint "
                                f"hold {self.ctrl.config.settle_time:.2f} s after the first joint state "
@@ -127,17 +131,17 @@ class MomentumControllerNode(Node):
 
     # ------------------------------------------------------------------ inputs
     def on_fast_message(self, topic: str, msg) -> None:
-        if topic == "/joint_states":
+        if topic == self.joints_sub.topic_name:
             self.catch_up_odom(msg.header.stamp)
             self.on_joint_states(msg)
-        elif topic == "/pelvis/odom":
+        elif topic == self.odom_sub.topic_name:
             self.on_odom(msg)
         else:
             self.on_hand_wrench(msg)
 
     def catch_up_odom(self, stamp) -> None:
         """Take queued odometry up to the joint state's stamp, so one tick's state is consistent."""
-        while self.odom is None or _stamp_s(self.odom.header.stamp) < _stamp_s(stamp):
+        while self.odom is None or messages.stamp_seconds(self.odom) < messages.time_seconds(stamp):
             msg = take(self.odom_sub)
             if msg is None:
                 return
@@ -196,25 +200,11 @@ class MomentumControllerNode(Node):
 
     # ------------------------------------------------------------------ one tick
     def _state(self, js: JointState) -> tuple[np.ndarray, np.ndarray] | None:
-        key = tuple(js.name)
-        if self._js_index is None or self._js_index[0] != key:
-            try:
-                idx = np.array([key.index(n) for n in self.names])
-            except ValueError:
-                missing = sorted(set(self.names) - set(key))
-                self.get_logger().warn(f"joint state lacks joints {missing}", throttle_duration_sec=2.0)
-                return None
-            self._js_index = (key, idx)
-        idx = self._js_index[1]
-        if len(js.position) != len(key) or len(js.velocity) != len(key):
-            self.get_logger().warn("joint state needs position and velocity for every name",
-                                   throttle_duration_sec=2.0)
+        try:
+            q, v, _ = messages.robot_state(self.odom, js, self.joint_order)
+        except ValueError as err:
+            self.get_logger().warn(str(err), throttle_duration_sec=2.0)
             return None
-        o = self.odom
-        pp, po = o.pose.pose.position, o.pose.pose.orientation
-        tl, ta = o.twist.twist.linear, o.twist.twist.angular
-        q = np.concatenate([[pp.x, pp.y, pp.z, po.x, po.y, po.z, po.w], np.asarray(js.position)[idx]])
-        v = np.concatenate([[tl.x, tl.y, tl.z, ta.x, ta.y, ta.z], np.asarray(js.velocity)[idx]])
         return q, v
 
     def _wanted_active(self, t: float) -> bool:
@@ -226,12 +216,12 @@ class MomentumControllerNode(Node):
         return waited and t - self.first_stamp >= self.ctrl.config.settle_time
 
     def on_joint_states(self, js: JointState) -> None:
-        t = _stamp_s(js.header.stamp)
+        t = messages.stamp_seconds(js)
         self.last_t = t
         if self.first_stamp is None:
             self.first_stamp = t
         if self.odom is None:
-            self.get_logger().info("waiting for /pelvis/odom", throttle_duration_sec=2.0)
+            self.get_logger().info(f"waiting for {self.odom_sub.topic_name}", throttle_duration_sec=2.0)
             return
         state = self._state(js)
         if state is None:
@@ -269,7 +259,7 @@ class MomentumControllerNode(Node):
     def publish_status(self, stamp, res) -> None:
         s = ControllerStatus()
         s.header.stamp = stamp
-        s.header.frame_id = "world"
+        s.header.frame_id = names.WORLD_FRAME
         s.active, s.fallback = bool(res.active), bool(res.fallback)
         s.qp_status, s.message = res.qp_status, res.message
         s.solve_time = float(res.solve_time)
@@ -277,17 +267,16 @@ class MomentumControllerNode(Node):
         s.contacts = list(res.wrenches)
         for c in s.contacts:
             w = Wrench()
-            w.force.x, w.force.y, w.force.z = (float(x) for x in res.wrenches[c][:3])
-            w.torque.x, w.torque.y, w.torque.z = (float(x) for x in res.wrenches[c][3:])
+            fill_wrench(w, res.wrenches[c][:3], res.wrenches[c][3:])
             s.desired_wrenches.append(w)
             s.friction.append(float(res.friction[c]))
-        s.com.x, s.com.y, s.com.z = (float(x) for x in res.com)
-        s.dcm.x, s.dcm.y, s.dcm.z = (float(x) for x in res.dcm)
+        fill_vector(s.com, res.com)
+        fill_vector(s.dcm, res.dcm)
         self.pub_status.publish(s)
 
 
 def main(argv: list[str] | None = None) -> int:
-    return run_node("momentum_controller", MomentumControllerNode, argv)
+    return run_node(NODE, MomentumControllerNode, argv)
 
 
 if __name__ == "__main__":

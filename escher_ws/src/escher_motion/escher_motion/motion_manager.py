@@ -1,17 +1,18 @@
 """motion_manager: the thesis's Motion Manager (3.2.1, Table 3.1, 4.3.2) as a ROS 2 node.
 
-A thin adapter around escher_core.motion.MotionManager. Ticks on /joint_states (at most
-`update_rate` per s of sim time), with /pelvis/odom, through the Pinocchio model for the DCM,
-support polygon and palm speeds.
+A thin adapter around escher_core.motion.MotionManager. Ticks on joint_states (at most
+`update_rate` per s of sim time), with pelvis/odom, through the Pinocchio model for the DCM,
+support polygon and palm speeds. Names: escher_core.topics (relative; its own are private, ~/).
 
 Services:  ~/set_behavior (escher_interfaces/SetBehavior), ~/set_contact (SetContact),
-           ~/suspend_slip_safeguard (std_srvs/SetBool: true suspends, false resumes)
+           ~/suspend_slip_safeguard (std_srvs/SetBool: true suspends, false resumes); every
+           answer carries a code (MotionState's constants) beside its message
 Published (reliable, transient-local, on change):
            ~/state (MotionState), ~/contact_set (ContactSet: contacts + loading weights the
            controller may use; empty in joint hold), ~/hand_wrench (HandWrenchSetpoint, one per hand,
            palm contact frame), ~/hand_task_weights (ContactSet type: names left_hand/right_hand,
            hand task weight scales in [0, 1]), ~/controller_active (std_msgs/Bool: false = joint hold)
-Subscribed: /joint_states (sensor_msgs/JointState), /pelvis/odom (nav_msgs/Odometry, REP 105)
+Subscribed: joint_states (sensor_msgs/JointState), pelvis/odom (nav_msgs/Odometry, REP 105)
 Parameters: config/motion_manager.yaml (use_sim_time defaults to true).
 """
 from __future__ import annotations
@@ -20,24 +21,25 @@ import sys
 import threading
 from pathlib import Path
 
-import rclpy
 from escher_interfaces.msg import ContactSet, HandWrenchSetpoint, MotionState
 from escher_interfaces.srv import SetBehavior, SetContact
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool
 from std_srvs.srv import SetBool
 
-from escher_core import messages
-from escher_core.motion import HANDS, MotionConfig, MotionManager
-from escher_core.motion.config import PARAMETER_NAMES
+from escher_core import messages, topics
+from escher_core.model import names
+from escher_core.motion import WARNINGS, MotionConfig, MotionManager, Reply
+from escher_ros.conversions import fill_vector, time_from_seconds
 from escher_ros.intake import IntakeThread, TakenByCaller, serialized, taken_by_intake
 from escher_ros.node_main import run_node
+from escher_ros.parameters import NodeParameters
 
+NODE = topics.MOTION_MANAGER
 SENSOR_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
 
 
@@ -46,51 +48,41 @@ def latched(depth: int = 1) -> QoSProfile:
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
-def to_time_msg(t: float):
-    from builtin_interfaces.msg import Time
-    ns = int(round(t * 1e9))
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+def private(name: str) -> str:
+    return topics.private(NODE, name)
 
 
 class MotionManagerNode(Node):
-    def __init__(self, **kwargs) -> None:
-        super().__init__("motion_manager", **kwargs)
-        defaults = MotionConfig()
-        for name in PARAMETER_NAMES:
-            self.declare_parameter(name, getattr(defaults, name))
-        self.declare_parameter("update_rate", 200.0)
-        self.declare_parameter("urdf", "")
-        values = {n: self.get_parameter(n).value for n in PARAMETER_NAMES}
-        for n, v in values.items():     # ints from a YAML file (e.g. 15) are fine where floats are meant
-            if isinstance(getattr(defaults, n), float) and isinstance(v, int) and not isinstance(v, bool):
-                values[n] = float(v)
-        self.config = MotionConfig.from_mapping(values)
-        rate = float(self.get_parameter("update_rate").value)
-        if not rate > 0.0:
-            raise ValueError(f"update_rate must be > 0 Hz, got {rate}")
-        self.update_period = 1.0 / rate
+    def __init__(self) -> None:
+        super().__init__(NODE)
+        self.params = NodeParameters(self)
+        self.config = MotionConfig.from_parameters(self.params.values)
+        self.update_period = 1.0 / self.params.values["update_rate"]
         self.core = MotionManager(self.config)
-        self.kinematics = self._load_kinematics(str(self.get_parameter("urdf").value))
+        self.kinematics = self._load_kinematics(self.params.values["urdf"])
+        self.joint_order = messages.JointOrder(self.kinematics.joint_names) if self.kinematics else None
 
-        self.pub_state = self.create_publisher(MotionState, "~/state", latched())
-        self.pub_contacts = self.create_publisher(ContactSet, "~/contact_set", latched())
-        self.pub_wrench = self.create_publisher(HandWrenchSetpoint, "~/hand_wrench", latched(len(HANDS)))
-        self.pub_task = self.create_publisher(ContactSet, "~/hand_task_weights", latched())
-        self.pub_active = self.create_publisher(Bool, "~/controller_active", latched())
+        self.pub_state = self.create_publisher(MotionState, private(topics.MOTION_STATE), latched())
+        self.pub_contacts = self.create_publisher(ContactSet, private(topics.CONTACT_SET), latched())
+        self.pub_wrench = self.create_publisher(HandWrenchSetpoint, private(topics.MOTION_HAND_WRENCH),
+                                                latched(len(names.HANDS)))
+        self.pub_task = self.create_publisher(ContactSet, private(topics.HAND_TASK_WEIGHTS), latched())
+        self.pub_active = self.create_publisher(Bool, private(topics.CONTROLLER_ACTIVE), latched())
         # the 1 kHz sensors are taken on the intake thread, which runs the tick (escher_ros.intake:
         # no executor cost per message); the services run in the executor, under the same lock
         self.lock = threading.Lock()
         direct = TakenByCaller()
-        sensors = [self.create_subscription(JointState, "/joint_states", taken_by_intake, SENSOR_QOS,
-                                            callback_group=direct),
-                   self.create_subscription(Odometry, "/pelvis/odom", taken_by_intake, SENSOR_QOS,
+        self.joints_sub = self.create_subscription(JointState, topics.JOINT_STATES, taken_by_intake, SENSOR_QOS,
+                                                   callback_group=direct)
+        sensors = [self.joints_sub,
+                   self.create_subscription(Odometry, topics.ODOMETRY, taken_by_intake, SENSOR_QOS,
                                             callback_group=direct)]
         self.intake = IntakeThread(self, sensors, serialized(self.lock, self.on_sensor),
                                    name="motion manager tick", raw=lambda _topic: True,
                                    consequence="the state machines no longer see the robot")
-        self.create_service(SetBehavior, "~/set_behavior", serialized(self.lock, self.on_set_behavior))
-        self.create_service(SetContact, "~/set_contact", serialized(self.lock, self.on_set_contact))
-        self.create_service(SetBool, "~/suspend_slip_safeguard", serialized(self.lock, self.on_suspend))
+        self.create_service(SetBehavior, private(topics.SET_BEHAVIOR), serialized(self.lock, self.on_set_behavior))
+        self.create_service(SetContact, private(topics.SET_CONTACT), serialized(self.lock, self.on_set_contact))
+        self.create_service(SetBool, private(topics.SUSPEND_SLIP_SAFEGUARD), serialized(self.lock, self.on_suspend))
         self.odom: Odometry | None = None
         self.odom_data: bytes | None = None   # newer odometry, serialized, not yet needed by a tick
         self.last_tick: float | None = None
@@ -118,7 +110,7 @@ class MotionManagerNode(Node):
     def on_sensor(self, topic: str, data: bytes) -> None:
         """Serialized sensor messages (1 kHz): only the joint states of a due tick (update_rate)
         and the odometry it uses are deserialized."""
-        if topic != "/joint_states":
+        if topic != self.joints_sub.topic_name:
             self.odom_data = data
             return
         if not self.due(messages.cdr_header_stamp_nanoseconds(data) * 1e-9):
@@ -144,46 +136,45 @@ class MotionManagerNode(Node):
         if self.kinematics is not None and self.odom is not None:
             if abs(messages.stamp_seconds(self.odom) - t) <= self.config.state_timeout:
                 try:
-                    q, v, _ = messages.robot_configuration(self.odom, msg, self.kinematics.joint_names)
+                    q, v, _ = messages.robot_state(self.odom, msg, self.joint_order)
                     inputs = self.kinematics.inputs(q, v)
                 except ValueError as err:
                     self.get_logger().warn(f"state estimate skipped: {err}", throttle_duration_sec=2.0)
         out = self.core.tick(t, inputs)
         for event in out.events:
-            if "slip" in event or "fall" in event or "estimate" in event:
-                self.get_logger().warn(event)
+            if event.code in WARNINGS:
+                self.get_logger().warn(event.message)
             else:
-                self.get_logger().info(event)
+                self.get_logger().info(event.message)
         self.publish()
 
     # ------------------------------------------------------------------ services
-    def on_set_behavior(self, request, response):
-        response.success, response.message = self.core.request_behavior(request.behavior)
-        response.behavior = self.core.behavior
-        self._log_request(f"set_behavior({request.behavior!r})", response.success, response.message)
+    def _answered(self, what: str, reply: Reply) -> None:
+        # rclpy forbids two severities from one call site: two calls
+        if reply.success:
+            self.get_logger().info(f"{what}: ok: {reply.message}")
+        else:
+            self.get_logger().warn(f"{what}: refused ({reply.code.name}): {reply.message}")
         self.publish()
+
+    def on_set_behavior(self, request, response):
+        reply = self.core.request_behavior(request.behavior)
+        response.success, response.code, response.message = reply.success, int(reply.code), reply.message
+        response.behavior = self.core.behavior
+        self._answered(f"set_behavior({request.behavior!r})", reply)
         return response
 
     def on_set_contact(self, request, response):
-        response.success, response.message = self.core.set_contact(
-            request.hand, bool(request.in_contact), float(request.normal_force))
-        self._log_request(f"set_contact({request.hand!r}, {request.in_contact}, {request.normal_force})",
-                          response.success, response.message)
-        self.publish()
+        reply = self.core.set_contact(request.hand, bool(request.in_contact), float(request.normal_force))
+        response.success, response.code, response.message = reply.success, int(reply.code), reply.message
+        self._answered(f"set_contact({request.hand!r}, {request.in_contact}, {request.normal_force})", reply)
         return response
 
     def on_suspend(self, request, response):
-        response.success, response.message = self.core.suspend_slip_safeguard(bool(request.data), by="service")
-        self._log_request(f"suspend_slip_safeguard({request.data})", response.success, response.message)
-        self.publish()
+        reply = self.core.suspend_slip_safeguard(bool(request.data), by="service")
+        response.success, response.message = reply.success, reply.message     # std_srvs/SetBool: no code
+        self._answered(f"suspend_slip_safeguard({request.data})", reply)
         return response
-
-    def _log_request(self, what: str, success: bool, message: str) -> None:
-        # rclpy forbids two severities from one call site: two calls
-        if success:
-            self.get_logger().info(f"{what}: ok: {message}")
-        else:
-            self.get_logger().warn(f"{what}: refused: {message}")
 
     # ------------------------------------------------------------------ outputs
     def _changed(self, key: str, value, force: bool) -> bool:
@@ -194,10 +185,10 @@ class MotionManagerNode(Node):
 
     def publish(self, force: bool = False) -> None:
         out = self.core.output()
-        stamp = to_time_msg(out.t) if out.t is not None else self.get_clock().now().to_msg()
+        stamp = time_from_seconds(out.t) if out.t is not None else self.get_clock().now().to_msg()
         hands = out.hand_contacts
         state_key = (out.behavior, out.locomotion, out.manipulation, out.attention,
-                     tuple(sorted(hands.items())), out.message)
+                     tuple(sorted(hands.items())), out.message, out.code)
         if self._changed("state", state_key, force):
             msg = MotionState()
             msg.header.stamp = stamp
@@ -205,53 +196,30 @@ class MotionManagerNode(Node):
             msg.manipulation, msg.attention = out.manipulation, out.attention
             msg.contacts = list(hands)
             msg.contact_weights = [float(w) for w in hands.values()]
-            msg.message = out.message
+            msg.message, msg.code = out.message, int(out.code)
             self.pub_state.publish(msg)
         if self._changed("contacts", tuple(out.contacts.items()), force):
-            msg = ContactSet()
+            msg = ContactSet(names=list(out.contacts), weights=[float(w) for w in out.contacts.values()])
             msg.header.stamp = stamp
-            msg.names = list(out.contacts)
-            msg.weights = [float(w) for w in out.contacts.values()]
             self.pub_contacts.publish(msg)
         wrench_key = tuple((s.normal_force, s.weight) for s in out.hands.values())
         if self._changed("wrench", wrench_key, force):
             for hand, s in out.hands.items():
-                msg = HandWrenchSetpoint()
-                msg.header.stamp = stamp
-                msg.header.frame_id = f"{hand[0]}_palm"
-                msg.hand = hand
-                msg.wrench.force.x, msg.wrench.force.y, msg.wrench.force.z = s.force
-                msg.weight = float(s.weight)
+                msg = HandWrenchSetpoint(hand=hand, weight=float(s.weight))
+                msg.header.stamp, msg.header.frame_id = stamp, names.CONTACT_FRAMES[hand]
+                fill_vector(msg.wrench.force, s.force)
                 self.pub_wrench.publish(msg)
         task_key = tuple(s.task_weight for s in out.hands.values())
         if self._changed("task", task_key, force):
-            msg = ContactSet()
+            msg = ContactSet(names=list(out.hands), weights=[float(s.task_weight) for s in out.hands.values()])
             msg.header.stamp = stamp
-            msg.names = [f"{h}_hand" for h in out.hands]
-            msg.weights = [float(s.task_weight) for s in out.hands.values()]
             self.pub_task.publish(msg)
         if self._changed("active", out.controller_active, force):
             self.pub_active.publish(Bool(data=bool(out.controller_active)))
 
 
-def _sim_time_given(argv: list[str]) -> bool:
-    """Whether use_sim_time is set on the command line or in a --params-file given there."""
-    for i, arg in enumerate(argv):
-        if "use_sim_time" in arg:
-            return True
-        if arg == "--params-file" and i + 1 < len(argv):
-            try:
-                if "use_sim_time" in Path(argv[i + 1]).read_text():
-                    return True
-            except OSError:
-                pass
-    return False
-
-
 def main(argv: list[str] | None = None) -> int:
-    argv = list(argv if argv is not None else sys.argv)
-    overrides = [] if _sim_time_given(argv) else [Parameter("use_sim_time", Parameter.Type.BOOL, True)]
-    return run_node("motion_manager", lambda: MotionManagerNode(parameter_overrides=overrides), argv)
+    return run_node(NODE, MotionManagerNode, argv)
 
 
 if __name__ == "__main__":

@@ -11,9 +11,11 @@ import json
 import os
 import sys
 
-PROGRESS_TOPIC = "/friction_estimator/progress"
-RESULT_TOPIC = "/friction_estimator/result"
-ANKLE_TOPICS = {"left": "/left_ankle_ft/wrench", "right": "/right_ankle_ft/wrench"}
+from escher_core import topics
+
+# bags store resolved names
+PROGRESS_TOPIC = topics.absolute(topics.ESTIMATE_PROGRESS)
+ANKLE_TOPICS = {foot: topics.absolute(name) for foot, name in topics.ANKLE_FT.items()}
 EXIT_BAG_ERROR = 1
 EXIT_NO_ESTIMATOR = 3
 
@@ -128,10 +130,10 @@ def run_plot(args: argparse.Namespace) -> int:
         ax.set_ylabel("friction coefficient [-]")
         ax.legend(loc="best", fontsize="small")
     ax = axes[-1]
-    for side, topic in ANKLE_TOPICS.items():
+    for foot, topic in ANKLE_TOPICS.items():
         if series.get(topic):
             ax.plot([s for s, _ in series[topic]], [m.wrench.force.z for _, m in series[topic]],
-                    label=f"{side} ankle F_z")
+                    label=f"{foot} ankle F_z")
     ax.set_ylabel("ankle force z [N]")
     if any(series.get(t) for t in ANKLE_TOPICS.values()):
         ax.legend(loc="best", fontsize="small")

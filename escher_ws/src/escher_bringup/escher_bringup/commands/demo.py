@@ -16,8 +16,11 @@ from pathlib import Path
 from escher_bringup.commands.estimate import add_estimate_arguments, estimate_request, print_progress
 from escher_bringup.commands.launch import graph_nodes
 from escher_bringup.commands.validate import finite_positive
-from escher_core import paths
+from escher_core import paths, topics
 from escher_core.friction.plot import plot_run, record_of
+from escher_core.model import names
+
+BOX_HAND = names.hand("right")   # the palm of the HAND_ON_BOX posture (config/scenario_box.yaml)
 
 
 def say(text: str) -> None:
@@ -39,6 +42,9 @@ def run(args: argparse.Namespace) -> int:
     if args.mu_k > args.mu_s:
         print("escher demo: --mu-k must not exceed --mu-s", file=sys.stderr)
         return 2
+    if args.hand != BOX_HAND:
+        print(f"escher demo: the box scene puts {BOX_HAND} on the box; accepted --hand: {BOX_HAND}", file=sys.stderr)
+        return 2
     from escher_bringup.client import GraphClient, GraphError
     from escher_bringup.graph import Graph
 
@@ -48,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             say("starting comms_manager, momentum_controller, motion_manager, friction_estimator")
             if not client.spin_until(lambda: client.motion_state is not None or graph.dead(), 120):
-                raise GraphError("no /motion_manager/state within 120 s")
+                raise GraphError(f"no {topics.MOTION_STATE} within 120 s")
             if graph.dead():
                 raise GraphError(f"{graph.dead()} exited: see build/logs/")
             for behavior in ("stand", "stand_manipulate"):
@@ -58,30 +64,31 @@ def run(args: argparse.Namespace) -> int:
             say("right palm to the box top (joint teleop)")
             client.hand_to_box()
             client.wait_sim(1.0)
-            res = client.set_contact("right", True, args.normal_force)
+            hand, friction = BOX_HAND, f"friction.{BOX_HAND}"
+            res = client.set_contact(hand, True, args.normal_force)
             if not res.success:
-                raise GraphError(f"set_contact right: {res.message}")
+                raise GraphError(f"set_contact {hand}: {res.message}")
             if not client.wait_behavior("multi_contact", 60):
                 raise GraphError("the motion manager did not enter multi_contact")
-            say(f"multi-contact: loading the right hand to {args.normal_force} N")
+            say(f"multi-contact: loading {hand} to {args.normal_force} N")
             client.wait_sim(2.5)
-            mu_before = client.get_parameter("momentum_controller", "friction.right_hand")
-            say(f"estimating (controller friction.right_hand = {mu_before})")
+            mu_before = client.get_parameter(topics.MOMENTUM_CONTROLLER, friction)
+            say(f"estimating (controller {friction} = {mu_before})")
             response = client.estimate(estimate_request(args), on_progress=print_progress)
             print(file=sys.stderr)
             say(response.message)
-            mu_after = client.get_parameter("momentum_controller", "friction.right_hand")
+            mu_after = client.get_parameter(topics.MOMENTUM_CONTROLLER, friction)
             records = [record_of(m) for m in client.progress]
             if records and args.plot:
                 t0 = client.progress[0].start_time
-                axis = {"x": (1, 0), "-x": (-1, 0), "y": (0, 1), "-y": (0, -1)}[args.direction]
+                axis = names.TANGENTIAL_AXES[args.direction]
                 truth = [(t - t0, axis[0] * fx + axis[1] * fy, fz) for t, fx, fy, fz in client.true_hand
                          if t0 <= t <= t0 + records[-1]["elapsed"]]
                 plot_run(records, args.plot, mu_s_true=args.mu_s, truth=truth,
                          title=f"ESCHER friction estimate: F_N,d {args.normal_force} N, k {args.step} N"
                          + (f", fine step {args.fine_step} N" if args.fine_step else ""))
                 say(f"plot: {args.plot}")
-            client.set_contact("right", False)
+            client.set_contact(hand, False)
             client.wait_sim(1.5)
             fell = client.motion_state is not None and client.motion_state.behavior == "fall"
         except GraphError as err:

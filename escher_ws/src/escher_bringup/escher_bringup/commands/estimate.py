@@ -7,10 +7,11 @@ import math
 import sys
 
 from escher_bringup.commands.validate import finite_nonnegative, finite_positive
+from escher_core.model import names
 
 
 def add_estimate_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--hand", choices=("left", "right"), default="right")
+    p.add_argument("--hand", choices=names.HANDS, default="right_hand", help="the hand contact (default right_hand)")
     p.add_argument("--normal-force", type=finite_positive("--normal-force"), default=15.0,
                    help="F_N,d in N (default 15)")
     p.add_argument("--step", type=finite_positive("--step"), default=0.5, help="k in N (default 0.5)")
@@ -19,7 +20,7 @@ def add_estimate_arguments(p: argparse.ArgumentParser) -> None:
                    help="s the maximum must stay highest (default 3.5, thesis 5.4.3)")
     p.add_argument("--max-tangential-force", type=finite_positive("--max-tangential-force"), default=30.0,
                    help="N (default 30)")
-    p.add_argument("--direction", choices=("x", "-x", "y", "-y"), default="y",
+    p.add_argument("--direction", choices=tuple(names.TANGENTIAL_AXES), default="y",
                    help="tangential axis of the palm frame (default y, thesis 5.4.1)")
     p.add_argument("--start-time", type=finite_nonnegative("--start-time"), default=0.0,
                    help="s of sim time to start at (default 0: the next sensor tick); on a replay, the "

@@ -5,6 +5,7 @@ import argparse
 import time
 
 from escher_bringup.graph import Graph, NodeSpec
+from escher_core import topics
 
 
 def graph_nodes(scenario: str, record: str | None = None, mu_s: float | None = None,
@@ -14,11 +15,11 @@ def graph_nodes(scenario: str, record: str | None = None, mu_s: float | None = N
         comms["box_mu_s"] = mu_s
     if mu_k is not None:
         comms["box_mu_k"] = mu_k
-    nodes = [NodeSpec("comms_manager", comms), NodeSpec("momentum_controller"),
-             NodeSpec("motion_manager"), NodeSpec("friction_estimator")]
+    nodes = [NodeSpec(topics.COMMS_MANAGER, comms), NodeSpec(topics.MOMENTUM_CONTROLLER),
+             NodeSpec(topics.MOTION_MANAGER), NodeSpec(topics.FRICTION_ESTIMATOR)]
     if record:
         # log time = header stamp: deterministic in lockstep, so a replay reproduces the run
-        nodes.insert(0, NodeSpec("bag_recorder", {"output": record, "use_sim_time": True, "log_time": "header"}))
+        nodes.insert(0, NodeSpec(topics.BAG_RECORDER, {"output": record, "use_sim_time": True, "log_time": "header"}))
     return nodes
 
 
