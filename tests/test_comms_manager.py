@@ -14,10 +14,11 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
-from rosgraph import NodeProcess, Probe, ros_env
+from escher_core import topics
+from tests.graph.support import NodeProcess, Probe, ros_env, domain
 
 pytestmark = pytest.mark.dds
-DOMAIN = 61
+DOMAIN = domain("comms_manager")
 MASS = 77.0
 G = 9.81
 
@@ -32,12 +33,12 @@ def graph():
         with Probe(DOMAIN) as probe:
             qos = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE)
             got = {k: [] for k in ("clock", "joints", "lft", "rft", "imu", "odom")}
-            probe.node.create_subscription(Clock, "/clock", got["clock"].append, qos)
-            probe.node.create_subscription(JointState, "/joint_states", got["joints"].append, qos)
-            probe.node.create_subscription(WrenchStamped, "/left_ankle_ft/wrench", got["lft"].append, qos)
-            probe.node.create_subscription(WrenchStamped, "/right_ankle_ft/wrench", got["rft"].append, qos)
-            probe.node.create_subscription(Imu, "/pelvis_imu/imu", got["imu"].append, qos)
-            probe.node.create_subscription(Odometry, "/pelvis/odom", got["odom"].append, qos)
+            probe.node.create_subscription(Clock, topics.CLOCK, got["clock"].append, qos)
+            probe.node.create_subscription(JointState, topics.JOINT_STATES, got["joints"].append, qos)
+            probe.node.create_subscription(WrenchStamped, topics.LEFT_ANKLE_FT, got["lft"].append, qos)
+            probe.node.create_subscription(WrenchStamped, topics.RIGHT_ANKLE_FT, got["rft"].append, qos)
+            probe.node.create_subscription(Imu, topics.IMU, got["imu"].append, qos)
+            probe.node.create_subscription(Odometry, topics.ODOMETRY, got["odom"].append, qos)
             # let the robot settle in joint hold, then keep 1.5 s of sim
             assert probe.spin_until(lambda: got["joints"] and t_of(got["joints"][-1]) > 1.0, 60), comms.output()
             for values in got.values():
@@ -95,7 +96,7 @@ def test_malformed_effort_command_is_rejected_and_changes_nothing(graph, name, e
     comms, probe, got = graph
     names = list(got["joints"][-1].name)
     before = joint_positions(got)
-    pub = probe.node.create_publisher(JointState, "/comms_manager/effort_commands", 10)
+    pub = probe.node.create_publisher(JointState, topics.EFFORT_COMMANDS, 10)
     cmd = JointState()
     cmd.header.stamp = got["joints"][-1].header.stamp
     if efforts is None:
@@ -119,16 +120,16 @@ def test_disturbance_service_validates_the_link(graph):
     _, probe, _ = graph
     req = ApplyWrench.Request(link="no_such_link", duration=0.1)
     req.wrench.force.y = 40.0
-    res = probe.call(ApplyWrench, "/comms_manager/apply_wrench", req)
+    res = probe.call(ApplyWrench, topics.APPLY_WRENCH, req)
     assert not res.success and "no_such_link" in res.message
     req = ApplyWrench.Request(link="pelvis", duration=-1.0)
-    res = probe.call(ApplyWrench, "/comms_manager/apply_wrench", req)
+    res = probe.call(ApplyWrench, topics.APPLY_WRENCH, req)
     assert not res.success and "duration" in res.message
 
 
 def test_unknown_scenario_exits_with_a_message():
     out = subprocess.run([sys.executable, "-m", "escher_comms.comms_manager", "--ros-args", "-p",
                           "scenario:=no_such_place"], capture_output=True, text=True, timeout=60,
-                         env=ros_env(DOMAIN + 1))
+                         env=ros_env(domain("comms_manager_errors")))
     assert out.returncode != 0
     assert "no_such_place" in out.stderr and "Traceback" not in out.stderr

@@ -19,10 +19,11 @@ from rcl_interfaces.srv import SetParameters
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
-from rosgraph import NodeProcess, Probe
+from escher_core import topics
+from tests.graph.support import NodeProcess, Probe, domain
 
 pytestmark = pytest.mark.dds
-DOMAIN = 41
+DOMAIN = domain("control_node")
 SETTLE = 0.5
 
 
@@ -41,10 +42,10 @@ def test_node_takes_over_stands_rejects_push_and_applies_friction_parameter():
          Probe(DOMAIN) as probe:
         qos = QoSProfile(depth=100000, reliability=ReliabilityPolicy.RELIABLE)
         got = {"status": [], "cmd": [], "js": [], "com": []}
-        probe.node.create_subscription(ControllerStatus, "/momentum_controller/status", got["status"].append, qos)
-        probe.node.create_subscription(JointState, "/comms_manager/effort_commands", got["cmd"].append, qos)
-        probe.node.create_subscription(JointState, "/joint_states", got["js"].append, qos)
-        probe.node.create_subscription(PointStamped, "/ground_truth/com", got["com"].append, qos)
+        probe.node.create_subscription(ControllerStatus, topics.CONTROLLER_STATUS, got["status"].append, qos)
+        probe.node.create_subscription(JointState, topics.EFFORT_COMMANDS, got["cmd"].append, qos)
+        probe.node.create_subscription(JointState, topics.JOINT_STATES, got["js"].append, qos)
+        probe.node.create_subscription(PointStamped, topics.GROUND_TRUTH_COM, got["com"].append, qos)
 
         # takeover after the settle time, then 2 s of standing
         assert probe.spin_until(lambda: got["status"], 120), ctrl.output() + comms.output()
@@ -58,16 +59,16 @@ def test_node_takes_over_stands_rejects_push_and_applies_friction_parameter():
         # push: 40 N lateral on the pelvis for 0.1 s through the comms manager
         req = ApplyWrench.Request(link="pelvis", duration=0.1)
         req.wrench.force.y = 40.0
-        resp = probe.call(ApplyWrench, "/comms_manager/apply_wrench", req)
+        resp = probe.call(ApplyWrench, topics.APPLY_WRENCH, req)
         assert resp.success, resp.message
         t_push = t_of(got["status"][-1])
         assert probe.spin_until(lambda: t_of(got["status"][-1]) > t_push + 3.0, 240), ctrl.output()
 
         # friction parameter through the standard parameter service, used from the next tick
-        res = probe.call(SetParameters, "/momentum_controller/set_parameters",
+        res = probe.call(SetParameters, topics.set_parameters(topics.MOMENTUM_CONTROLLER),
                          SetParameters.Request(parameters=[_double_param("friction.left_foot", 0.6)]))
         assert res.results[0].successful, res.results[0].reason
-        bad = probe.call(SetParameters, "/momentum_controller/set_parameters",
+        bad = probe.call(SetParameters, topics.set_parameters(topics.MOMENTUM_CONTROLLER),
                          SetParameters.Request(parameters=[_double_param("friction.left_foot", -1.0)]))
         assert not bad.results[0].successful and "mu" in bad.results[0].reason
         t_set = t_of(got["status"][-1])
@@ -111,19 +112,19 @@ def test_node_follows_the_motion_managers_contact_set():
     from rclpy.qos import DurabilityPolicy
     latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
-    with Probe(DOMAIN + 1) as probe:
-        pub = probe.node.create_publisher(ContactSet, "/motion_manager/contact_set", latched)
+    with Probe(domain("control_node_no_motion_manager")) as probe:
+        pub = probe.node.create_publisher(ContactSet, topics.CONTACT_SET, latched)
         pub.publish(ContactSet(names=[], weights=[]))       # joint hold, before the nodes start
-        with NodeProcess("escher_comms.comms_manager", DOMAIN + 1,
+        with NodeProcess("escher_comms.comms_manager", domain("control_node_no_motion_manager"),
                          {"scenario": "standing", "use_sim_time": True}) as comms, \
-             NodeProcess("escher_control.momentum_controller", DOMAIN + 1,
+             NodeProcess("escher_control.momentum_controller", domain("control_node_no_motion_manager"),
                          {"settle_time": SETTLE, "settle_wall_time": 4.0, "use_sim_time": True}) as ctrl:
             started = time.monotonic()
             qos = QoSProfile(depth=100000, reliability=ReliabilityPolicy.RELIABLE)
             got = {"status": [], "cmd": [], "js": []}
-            probe.node.create_subscription(ControllerStatus, "/momentum_controller/status", got["status"].append, qos)
-            probe.node.create_subscription(JointState, "/comms_manager/effort_commands", got["cmd"].append, qos)
-            probe.node.create_subscription(JointState, "/joint_states", got["js"].append, qos)
+            probe.node.create_subscription(ControllerStatus, topics.CONTROLLER_STATUS, got["status"].append, qos)
+            probe.node.create_subscription(JointState, topics.EFFORT_COMMANDS, got["cmd"].append, qos)
+            probe.node.create_subscription(JointState, topics.JOINT_STATES, got["js"].append, qos)
             assert probe.spin_until(lambda: got["js"] and t_of(got["js"][-1]) > SETTLE + 1.0, 120), comms.output()
             # once the controller's subscription has matched, the latched set reaches it; wait past
             # the settle time and the 4 s settle wall time

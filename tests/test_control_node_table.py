@@ -14,12 +14,13 @@ from geometry_msgs.msg import PointStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Bool
-from test_control_balance import COM_RISE, COM_SHIFT_X, TABLE_HAND_MAX_FORCE
+from tests.test_control_balance import COM_RISE, COM_SHIFT_X, TABLE_HAND_MAX_FORCE
 
-from rosgraph import NodeProcess, Probe
+from escher_core import topics
+from tests.graph.support import NodeProcess, Probe, domain
 
 pytestmark = pytest.mark.dds
-DOMAIN = 63
+DOMAIN = domain("control_node_table")
 LATCHED = QoSProfile(depth=2, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 RAMP_STEPS = 50          # the hand's loading weight goes 0 -> 1 in 50 steps over 1 s of sim time
 
@@ -36,15 +37,15 @@ def test_com_moves_0_3_m_forward_on_the_table_over_dds():
          Probe(DOMAIN) as probe:
         qos = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
         got = {"status": [], "com": [], "palm": [], "sliding": [], "odom": []}
-        probe.node.create_subscription(ControllerStatus, "/momentum_controller/status", got["status"].append, qos)
-        probe.node.create_subscription(PointStamped, "/ground_truth/com", got["com"].append, qos)
-        probe.node.create_subscription(WrenchStamped, "/ground_truth/right_hand/wrench", got["palm"].append, qos)
-        probe.node.create_subscription(Bool, "/ground_truth/right_hand/sliding", got["sliding"].append, qos)
-        probe.node.create_subscription(Odometry, "/pelvis/odom", got["odom"].append,
+        probe.node.create_subscription(ControllerStatus, topics.CONTROLLER_STATUS, got["status"].append, qos)
+        probe.node.create_subscription(PointStamped, topics.GROUND_TRUTH_COM, got["com"].append, qos)
+        probe.node.create_subscription(WrenchStamped, topics.ground_truth_hand("right_hand", "wrench"), got["palm"].append, qos)
+        probe.node.create_subscription(Bool, topics.ground_truth_hand("right_hand", "sliding"), got["sliding"].append, qos)
+        probe.node.create_subscription(Odometry, topics.ODOMETRY, got["odom"].append,
                                        QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
-        contacts = probe.node.create_publisher(ContactSet, "/motion_manager/contact_set", LATCHED)
-        active = probe.node.create_publisher(Bool, "/motion_manager/controller_active", LATCHED)
-        com_target = probe.node.create_publisher(PointStamped, "/momentum_controller/com_target", 10)
+        contacts = probe.node.create_publisher(ContactSet, topics.CONTACT_SET, LATCHED)
+        active = probe.node.create_publisher(Bool, topics.CONTROLLER_ACTIVE, LATCHED)
+        com_target = probe.node.create_publisher(PointStamped, topics.COM_TARGET, 10)
 
         def contact_set(hand_weight: float) -> ContactSet:
             return ContactSet(names=["left_foot", "right_foot", "right_hand"], weights=[1.0, 1.0, hand_weight])

@@ -1,4 +1,4 @@
-"""bag_recorder and bag_player as separate processes over real DDS (domains 50-59).
+"""bag_recorder and bag_player as separate processes over real DDS (domains: tests.graph.support).
 
 The recorder must lose nothing: a 1 kHz sensor_msgs/JointState publisher (reliable, keep-last 10,
 the sensor QoS of the graph) runs for ESCHER_BAG_RECORD_SECONDS (default 3 s; the issue's
@@ -6,7 +6,7 @@ acceptance run is 30 s) and every published message is in the bag, in order. A r
 by SIGINT or SIGTERM leaves a complete bag (footer, index, CRCs). The player replays a bag into a
 subscriber with the same count, /clock from the bag's log times, and latched topics latched.
 
-This file is also the helper program of those tests: `python test_bag_nodes.py publish|listen`.
+The publisher and the listener are tests/graph/bag_peers.py, run as their own processes.
 """
 from __future__ import annotations
 
@@ -20,21 +20,19 @@ from pathlib import Path
 
 import pytest
 
+from escher_core import topics
+from tests.graph.support import ROOT, domain, ros_env
+
 pytestmark = pytest.mark.dds
 
 VENV_BIN = Path(sys.executable).parent
 RECORD_SECONDS = float(os.environ.get("ESCHER_BAG_RECORD_SECONDS", "3"))
 RATE = 1000.0
+JOINT_STATES, MOTION_STATE = topics.absolute(topics.JOINT_STATES), topics.absolute(topics.MOTION_STATE)
 
 
-def ros_env(domain: int) -> dict:
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
-               PYTHONUNBUFFERED="1")
-    return env
-
-
-def start(cmd: list[str], domain: int, log: Path) -> subprocess.Popen:
-    return subprocess.Popen(cmd, env=ros_env(domain), stdout=open(log, "w"),
+def start(cmd: list[str], domain_id: int, log: Path) -> subprocess.Popen:
+    return subprocess.Popen(cmd, env=ros_env(domain_id), stdout=open(log, "w"), cwd=ROOT,
                             stderr=subprocess.STDOUT, start_new_session=True)
 
 
@@ -62,12 +60,12 @@ def wait_for_line(log: Path, text: str, proc: subprocess.Popen, timeout: float =
 
 
 def helper(role: str, *args: str) -> list[str]:
-    return [sys.executable, __file__, role, *args]
+    return [sys.executable, "-m", "tests.graph.bag_peers", role, *args]
 
 
-def recorder(output: Path, topics: list[str], log_time: str = "receive") -> list[str]:
+def recorder(output: Path, names: list[str], log_time: str = "receive") -> list[str]:
     return [str(VENV_BIN / "bag_recorder"), "--ros-args", "-p", f"output:={output}",
-            "-p", "topics:=" + json.dumps(topics), "-p", f"log_time:={log_time}"]
+            "-p", "topics:=" + json.dumps(names), "-p", f"log_time:={log_time}"]
 
 
 def read_bag(path: Path):
@@ -80,16 +78,16 @@ def read_bag(path: Path):
 
 # ---------------------------------------------------------------- recorder
 
-@pytest.mark.parametrize("sig, domain, log_time", [(signal.SIGINT, 50, "receive"),
-                                                   (signal.SIGTERM, 51, "header")])
-def test_recorder_loses_nothing_at_1khz_and_closes_on_signal(tmp_path, sig, domain, log_time):
+@pytest.mark.parametrize("sig, subject, log_time", [(signal.SIGINT, "bag_recorder_sigint", "receive"),
+                                                    (signal.SIGTERM, "bag_recorder_sigterm", "header")])
+def test_recorder_loses_nothing_at_1khz_and_closes_on_signal(tmp_path, sig, subject, log_time):
     seconds = RECORD_SECONDS if sig == signal.SIGINT else min(RECORD_SECONDS, 2.0)
     n = int(seconds * RATE)
     bag = tmp_path / "run"
     rec_log, pub_log = tmp_path / "rec.log", tmp_path / "pub.log"
-    rec = start(recorder(bag, ["/joint_states", "/motion_manager/state"], log_time), domain,
+    rec = start(recorder(bag, [JOINT_STATES, MOTION_STATE], log_time), domain(subject),
                 rec_log)
-    pub = start(helper("publish", str(n), str(RATE)), domain, pub_log)
+    pub = start(helper("publish", str(n), str(RATE)), domain(subject), pub_log)
     try:
         assert pub.wait(seconds + 60) == 0, pub_log.read_text()
         report = json.loads(pub_log.read_text().strip().splitlines()[-1])
@@ -102,14 +100,14 @@ def test_recorder_loses_nothing_at_1khz_and_closes_on_signal(tmp_path, sig, doma
                 p.wait()
     assert "closed" in rec_log.read_text()
     info, msgs = read_bag(bag)
-    joint = [(t, m) for topic, t, m in msgs if topic == "/joint_states"]
+    joint = [(t, m) for topic, t, m in msgs if topic == JOINT_STATES]
     print(f"{seconds:.0f} s at {RATE:.0f} Hz: published {n}, recorded {len(joint)}, "
           f"publish wall time {report['seconds']:.3f} s")
     got = [int(m.position[0]) for _, m in joint]
-    lost = json.loads(info_custom(bag)["escher.lost_messages"]).get("/joint_states", 0)
+    lost = json.loads(info_custom(bag)["escher.lost_messages"]).get(JOINT_STATES, 0)
     assert len(joint) + lost == n  # nothing vanishes unreported
     assert len(joint) == n, f"lost {n - len(joint)}: missing index ranges {_gaps(got, n)[:20]}"
-    assert info.topics["/joint_states"].count == n
+    assert info.topics[JOINT_STATES].count == n
     # every message, in publication order, unchanged (the index is in position[0])
     assert got == list(range(n))
     assert all(len(m.name) == 38 and m.name[37] == "j37" for _, m in joint[:: max(1, n // 50)])
@@ -123,12 +121,12 @@ def test_recorder_loses_nothing_at_1khz_and_closes_on_signal(tmp_path, sig, doma
         assert (log_times[-1] - log_times[0]) * 1e-9 == pytest.approx(report["seconds"], abs=0.25)
     # the publisher's offered QoS, as DDS discovery reports it (history/depth are not
     # announced over discovery: rosbag2 records the same UNKNOWN/0)
-    [qos] = info.topics["/joint_states"].offered_qos
+    [qos] = info.topics[JOINT_STATES].offered_qos
     assert (qos.reliability.name, qos.durability.name) == ("RELIABLE", "VOLATILE")
     # a latched state published before the recorder subscribed is recorded, as latched
-    states = [m for topic, _, m in msgs if topic == "/motion_manager/state"]
+    states = [m for topic, _, m in msgs if topic == MOTION_STATE]
     assert [s.behavior for s in states] == ["stand"]
-    assert info.topics["/motion_manager/state"].offered_qos[0].durability.name == "TRANSIENT_LOCAL"
+    assert info.topics[MOTION_STATE].offered_qos[0].durability.name == "TRANSIENT_LOCAL"
 
 
 def test_recorder_log_time_is_sim_time_with_use_sim_time(tmp_path):
@@ -138,8 +136,8 @@ def test_recorder_log_time_is_sim_time_with_use_sim_time(tmp_path):
     n = 1500
     bag = tmp_path / "run"
     rec_log, pub_log = tmp_path / "rec.log", tmp_path / "pub.log"
-    rec = start(recorder(bag, ["/joint_states"]) + ["-p", "use_sim_time:=true"], 58, rec_log)
-    pub = start(helper("publish", str(n), str(RATE), "10", "--sim-clock"), 58, pub_log)
+    rec = start(recorder(bag, [JOINT_STATES]) + ["-p", "use_sim_time:=true"], domain("bag_recorder_sim_time"), rec_log)
+    pub = start(helper("publish", str(n), str(RATE), "10", "--sim-clock"), domain("bag_recorder_sim_time"), pub_log)
     try:
         assert pub.wait(60) == 0, pub_log.read_text()
         assert stop(rec) == 0, rec_log.read_text()
@@ -149,7 +147,7 @@ def test_recorder_log_time_is_sim_time_with_use_sim_time(tmp_path):
                 os.killpg(p.pid, signal.SIGKILL)
                 p.wait()
     info, msgs = read_bag(bag)
-    assert info.topics["/joint_states"].count == n
+    assert info.topics[JOINT_STATES].count == n
     stamps = [m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec for _, _, m in msgs]
     lags = sorted(t - s for (_, t, _), s in zip(msgs, stamps))
     median = lags[len(lags) // 2]
@@ -178,10 +176,10 @@ def test_recorder_stalled_one_second_reports_or_recovers(tmp_path, depth):
     keep-last 5000 publisher, reliable repair recovers all of them."""
     n = 6000
     bag = tmp_path / "run"
-    domain = 56 if depth == 10 else 57
+    domain_id = domain("bag_recorder_stall_shallow" if depth == 10 else "bag_recorder_stall_deep")
     rec_log, pub_log = tmp_path / "rec.log", tmp_path / "pub.log"
-    rec = start(recorder(bag, ["/joint_states"]), domain, rec_log)
-    pub = start(helper("publish", str(n), str(RATE), str(depth)), domain, pub_log)
+    rec = start(recorder(bag, [JOINT_STATES]), domain_id, rec_log)
+    pub = start(helper("publish", str(n), str(RATE), str(depth)), domain_id, pub_log)
     try:
         wait_for_line(rec_log, "recording /joint_states", rec)
         time.sleep(2.5)
@@ -197,8 +195,8 @@ def test_recorder_stalled_one_second_reports_or_recovers(tmp_path, depth):
                 os.killpg(p.pid, signal.SIGKILL)
                 p.wait()
     info, msgs = read_bag(bag)
-    recorded = info.topics["/joint_states"].count
-    lost = json.loads(info_custom(bag)["escher.lost_messages"]).get("/joint_states", 0)
+    recorded = info.topics[JOINT_STATES].count
+    lost = json.loads(info_custom(bag)["escher.lost_messages"]).get(JOINT_STATES, 0)
     print(f"depth {depth}: published {n}, recorded {recorded}, DDS-reported lost {lost}")
     assert recorded + lost == n
     got = [int(m.position[0]) for _, _, m in msgs]
@@ -224,13 +222,13 @@ def _gaps(got: list[int], n: int) -> list[tuple[int, int]]:
 
 def test_recorder_bad_parameters_are_clear_errors(tmp_path):
     (tmp_path / "exists").mkdir()
-    out = subprocess.run(recorder(tmp_path / "exists", ["/joint_states"]), env=ros_env(52),
+    out = subprocess.run(recorder(tmp_path / "exists", [JOINT_STATES]), env=ros_env(domain("bag_recorder_errors")),
                          capture_output=True, text=True, timeout=60)
-    assert out.returncode == 1
+    assert out.returncode == 2       # a bad parameter, as every node refuses one (escher_ros.node_main)
     assert "already exists" in out.stderr and "Traceback" not in out.stderr
-    out = subprocess.run(recorder(tmp_path / "new", ["/joint_states"], "sometimes"),
-                         env=ros_env(52), capture_output=True, text=True, timeout=60)
-    assert out.returncode == 1 and "log_time" in out.stderr and "receive, header" in out.stderr
+    out = subprocess.run(recorder(tmp_path / "new", [JOINT_STATES], "sometimes"),
+                         env=ros_env(domain("bag_recorder_errors")), capture_output=True, text=True, timeout=60)
+    assert out.returncode == 2 and "log_time" in out.stderr and "receive, header" in out.stderr
     assert not (tmp_path / "new").exists()
 
 
@@ -244,26 +242,26 @@ def make_replay_bag(path: Path, n: int) -> None:
     from sensor_msgs.msg import JointState
 
     with BagWriter(path) as w:
-        w.add_topic("/joint_states", "sensor_msgs/msg/JointState", [make_qos()])
-        w.add_topic("/motion_manager/state", "escher_interfaces/msg/MotionState",
+        w.add_topic(JOINT_STATES, "sensor_msgs/msg/JointState", [make_qos()])
+        w.add_topic(MOTION_STATE, "escher_interfaces/msg/MotionState",
                     [make_qos(durability="transient_local", depth=1)])
-        w.write_cdr("/motion_manager/state", 100_000_000_000,
-                    serialize_message(MotionState(behavior="multi_contact", contacts=["left"])))
+        w.write_cdr(MOTION_STATE, 100_000_000_000,
+                    serialize_message(MotionState(behavior="multi_contact", contacts=["left_hand"])))
         for i in range(n):
             m = JointState(name=["a"], position=[float(i)])
-            w.write_cdr("/joint_states", 100_000_000_000 + i * 1_000_000, serialize_message(m))
+            w.write_cdr(JOINT_STATES, 100_000_000_000 + i * 1_000_000, serialize_message(m))
 
 
 def test_player_replays_counts_clock_latched_and_start_paused(tmp_path):
     n, rate = 2000, 2.0
     bag = tmp_path / "replay"
     make_replay_bag(bag, n)
-    domain = 53
+    domain_id = domain("bag_player")
     listen_log, play_log = tmp_path / "listen.log", tmp_path / "play.log"
-    listener = start(helper("listen", str(n)), domain, listen_log)
+    listener = start(helper("listen", str(n)), domain_id, listen_log)
     player = start([str(VENV_BIN / "bag_player"), "--ros-args", "-p", f"bag:={bag}",
                     "-p", f"rate:={rate}", "-p", "start_paused:=true",
-                    "-p", "exit_when_done:=false"], domain, play_log)
+                    "-p", "exit_when_done:=false"], domain_id, play_log)
     try:
         assert listener.wait(120) == 0, listen_log.read_text() + play_log.read_text()
     finally:
@@ -272,7 +270,7 @@ def test_player_replays_counts_clock_latched_and_start_paused(tmp_path):
                 stop(p, signal.SIGINT)
     got = json.loads(listen_log.read_text().strip().splitlines()[-1])
     assert got["before_resume"] == 0  # start_paused: nothing until ~/resume
-    assert got["joint_states"] == n
+    assert got["joint_state_count"] == n
     assert got["order_ok"]
     clock = got["clock"]
     assert clock["first"] >= 100_000_000_000 and clock["last"] == 100_000_000_000 + (n - 1) * 1_000_000
@@ -286,13 +284,13 @@ def test_player_replays_counts_clock_latched_and_start_paused(tmp_path):
 def test_player_window_and_topic_selection(tmp_path):
     bag = tmp_path / "replay"
     make_replay_bag(bag, 1000)
-    domain = 54
+    domain_id = domain("bag_player_window")
     listen_log, play_log = tmp_path / "listen.log", tmp_path / "play.log"
     # 0.2 s window from 0.5 s: log times 100.5 s .. 100.7 s (exclusive) -> 200 joint states
-    listener = start(helper("listen", "200"), domain, listen_log)
+    listener = start(helper("listen", "200"), domain_id, listen_log)
     player = start([str(VENV_BIN / "bag_player"), "--ros-args", "-p", f"bag:={bag}",
                     "-p", "start_offset:=0.5", "-p", "duration:=0.2", "-p", "start_paused:=true",
-                    "-p", "topics:=['/joint_states']"], domain, play_log)
+                    "-p", f"topics:=['{JOINT_STATES}']"], domain_id, play_log)
     try:
         assert player.wait(60) == 0, play_log.read_text()  # exit_when_done
         assert listener.wait(60) == 0, listen_log.read_text()
@@ -301,7 +299,7 @@ def test_player_window_and_topic_selection(tmp_path):
             if p.poll() is None:
                 stop(p, signal.SIGINT)
     got = json.loads(listen_log.read_text().strip().splitlines()[-1])
-    assert got["joint_states"] == 200 and got["first_index"] == 500 and got["order_ok"]
+    assert got["joint_state_count"] == 200 and got["first_index"] == 500 and got["order_ok"]
     assert got["clock"]["last"] == 100_000_000_000 + 699 * 1_000_000
     text = play_log.read_text()
     assert "playing 1 topics" in text and "published 200 messages" in text
@@ -311,125 +309,8 @@ def test_player_bad_bag_is_a_clear_error(tmp_path):
     bad = tmp_path / "bad.mcap"
     bad.write_bytes(b"\x89MCAP0\r\n" + b"\0" * 100)
     out = subprocess.run([str(VENV_BIN / "bag_player"), "--ros-args", "-p", f"bag:={bad}"],
-                         env=ros_env(55), capture_output=True, text=True, timeout=60)
-    assert out.returncode == 1 and str(bad) in out.stderr and "Traceback" not in out.stderr
+                         env=ros_env(domain("bag_player_errors")), capture_output=True, text=True, timeout=60)
+    assert out.returncode == 2 and str(bad) in out.stderr and "Traceback" not in out.stderr
 
 
 # ---------------------------------------------------------------- helper processes
-
-def _publish(n: int, rate: float, depth: int = 10, sim_clock: bool = False) -> None:
-    """A latched MotionState, then n JointStates at `rate` Hz (reliable, keep-last depth, the
-    comms manager's sensor QoS by default) once the recorder subscribed. sim_clock: publish
-    /clock = 1000 s + i / rate before message i and stamp the message with it (a lockstep sim)."""
-    import rclpy
-    from rclpy.duration import Duration
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-    from escher_interfaces.msg import MotionState
-    from sensor_msgs.msg import JointState
-
-    rclpy.init()
-    node = rclpy.create_node("bag_test_publisher")
-    latched = node.create_publisher(MotionState, "/motion_manager/state", QoSProfile(
-        depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
-    latched.publish(MotionState(behavior="stand"))
-    pub = node.create_publisher(JointState, "/joint_states",
-                                QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE))
-    t0 = time.monotonic()
-    while pub.get_subscription_count() < 1:
-        if time.monotonic() - t0 > 30:
-            sys.exit("no subscriber on /joint_states within 30 s")
-        time.sleep(0.01)
-    from builtin_interfaces.msg import Time
-    from rosgraph_msgs.msg import Clock
-    clock_pub = node.create_publisher(Clock, "/clock", 10) if sim_clock else None
-    if clock_pub is not None:  # the recorder's clock starts before the first message
-        clock_pub.publish(Clock(clock=Time(sec=1000)))
-        time.sleep(0.3)
-    names = [f"j{k}" for k in range(38)]
-    zeros = [0.0] * 38
-    start_t = time.perf_counter()
-    for i in range(n):
-        due = start_t + i / rate
-        while (left := due - time.perf_counter()) > 0:
-            time.sleep(min(left, 0.0005))
-        msg = JointState(name=names, position=[float(i)] + zeros[1:], velocity=zeros, effort=zeros)
-        if clock_pub is not None:
-            sim_ns = 1_000_000_000_000 + round(i * 1e9 / rate)
-            msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(sim_ns, 1_000_000_000)
-            clock_pub.publish(Clock(clock=msg.header.stamp))
-        else:
-            msg.header.stamp = node.get_clock().now().to_msg()
-        pub.publish(msg)
-    seconds = time.perf_counter() - start_t
-    acked = pub.wait_for_all_acked(Duration(seconds=20))
-    print(json.dumps({"published": n, "seconds": seconds, "all_acked": acked}), flush=True)
-    node.destroy_node()
-    rclpy.shutdown()
-
-
-def _listen(expected: int) -> None:
-    """Count /joint_states and /clock from a bag_player; call ~/resume; join the latched topic
-    late. Prints one JSON line."""
-    import rclpy
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-    from rosgraph_msgs.msg import Clock
-    from escher_interfaces.msg import MotionState
-    from sensor_msgs.msg import JointState
-    from std_srvs.srv import Trigger
-
-    rclpy.init()
-    node = rclpy.create_node("bag_test_listener")
-    indices: list[int] = []
-    clocks: list[int] = []
-    node.create_subscription(JointState, "/joint_states",
-                             lambda m: indices.append(int(m.position[0])),
-                             QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE))
-    node.create_subscription(Clock, "/clock",
-                             lambda m: clocks.append(m.clock.sec * 1_000_000_000 + m.clock.nanosec),
-                             QoSProfile(depth=10000, reliability=ReliabilityPolicy.BEST_EFFORT))
-
-    def spin_until(cond, timeout):
-        t0 = time.monotonic()
-        while not cond() and time.monotonic() - t0 < timeout:
-            rclpy.spin_once(node, timeout_sec=0.01)
-        return cond()
-
-    client = node.create_client(Trigger, "/bag_player/resume")
-    assert client.wait_for_service(timeout_sec=30), "no /bag_player/resume"
-    spin_until(lambda: node.count_publishers("/joint_states") > 0, 30)
-    spin_until(lambda: False, 1.0)  # paused: nothing may arrive
-    before_resume = len(indices)
-    future = client.call_async(Trigger.Request())
-    assert spin_until(future.done, 10) and future.result().success
-    t_play = time.monotonic()
-    spin_until(lambda: len(indices) >= expected, 60)
-    play_wall = time.monotonic() - t_play
-    spin_until(lambda: False, 0.5)  # anything extra would show up here
-    late: list[str] = []
-    node.create_subscription(MotionState, "/motion_manager/state", lambda m: late.append(m.behavior),
-                             QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                                        durability=DurabilityPolicy.TRANSIENT_LOCAL))
-    spin_until(lambda: bool(late), 3.0)
-    print(json.dumps({
-        "before_resume": before_resume,
-        "joint_states": len(indices),
-        "first_index": indices[0] if indices else None,
-        "order_ok": indices == list(range(indices[0], indices[0] + len(indices))) if indices else False,
-        "play_wall_s": play_wall,
-        "clock": {"count": len(clocks), "first": clocks[0] if clocks else None,
-                  "last": clocks[-1] if clocks else None,
-                  "monotonic": clocks == sorted(clocks)},
-        "latched_late_joiner": late[0] if late else None,
-    }), flush=True)
-    node.destroy_node()
-    rclpy.shutdown()
-
-
-if __name__ == "__main__":
-    if sys.argv[1] == "publish":
-        _publish(int(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]) if len(sys.argv) > 4 else 10,
-                 "--sim-clock" in sys.argv)
-    elif sys.argv[1] == "listen":
-        _listen(int(sys.argv[2]))
-    else:
-        sys.exit(f"unknown role {sys.argv[1]!r}; accepted: publish, listen")

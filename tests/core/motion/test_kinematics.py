@@ -26,7 +26,7 @@ def test_dcm_of_a_robot_at_rest_is_its_com(kin):
     com = kin.model.com_position(q)
     assert np.allclose(inp.dcm[:2], com[:2], atol=1e-12)
     assert inp.support_points.shape == (8, 3)
-    assert inp.hand_speeds == {"left": 0.0, "right": 0.0}
+    assert inp.hand_speeds == {"left_hand": 0.0, "right_hand": 0.0}
 
 
 def test_dcm_shifts_by_velocity_over_omega(kin):
@@ -37,15 +37,15 @@ def test_dcm_shifts_by_velocity_over_omega(kin):
     ground = float(np.mean(inp.support_points[:, 2]))
     omega = math.sqrt(9.81 / (com[2] - ground))
     assert inp.dcm[0] == pytest.approx(com[0] + 0.2 / omega, abs=1e-6)
-    assert inp.hand_speeds["left"] == pytest.approx(0.2, abs=1e-9)
+    assert inp.hand_speeds["left_hand"] == pytest.approx(0.2, abs=1e-9)
 
 
 def test_palm_speed_under_base_yaw_rate(kin):
     q, v = standing_q(kin), np.zeros(kin.model.nv)
     v[5] = 0.5                                   # yaw rate 0.5 rad/s about the pelvis z axis
     inp = kin.inputs(q, v)
-    r = inp.hand_points["right"][:2] - q[:2]     # palm offset from the pelvis axis, m
-    assert inp.hand_speeds["right"] == pytest.approx(0.5 * np.linalg.norm(r), rel=1e-9)
+    r = inp.hand_points["right_hand"][:2] - q[:2]     # palm offset from the pelvis axis, m
+    assert inp.hand_speeds["right_hand"] == pytest.approx(0.5 * np.linalg.norm(r), rel=1e-9)
 
 
 def test_elbow_rate_moves_only_that_palm(kin):
@@ -53,4 +53,4 @@ def test_elbow_rate_moves_only_that_palm(kin):
     i = kin.joint_names.index("r_elbow_pitch")
     v[6 + i] = 1.0
     inp = kin.inputs(q, v)
-    assert inp.hand_speeds["right"] > 0.1 and inp.hand_speeds["left"] == 0.0
+    assert inp.hand_speeds["right_hand"] > 0.1 and inp.hand_speeds["left_hand"] == 0.0

@@ -2,33 +2,33 @@
 a contact signalled with the hand in mid-air trips the slip safeguard and the robot stays up."""
 from __future__ import annotations
 
-import os
-
 import numpy as np
 import pytest
 from geometry_msgs.msg import PointStamped, WrenchStamped
 
 from escher_bringup.client import LATCHED, GraphClient
+from escher_core import messages, topics
 from escher_interfaces.msg import MotionState
 from escher_bringup.graph import Graph, NodeSpec
+from tests.graph.support import domain, ros_env
 
 pytestmark = [pytest.mark.dds, pytest.mark.slow]
-DOMAIN = 65
+DOMAIN = domain("multicontact")
 
 
 @pytest.fixture(scope="module")
 def graph(tmp_path_factory):
-    env = dict(os.environ, ROS_DOMAIN_ID=str(DOMAIN), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    nodes = [NodeSpec("comms_manager", {"scenario": "box"}), NodeSpec("momentum_controller"),
-             NodeSpec("motion_manager")]
-    with Graph(nodes, log_dir=tmp_path_factory.mktemp("logs"), env=env) as g, \
+    nodes = [NodeSpec(topics.COMMS_MANAGER, {"scenario": "box"}), NodeSpec(topics.MOMENTUM_CONTROLLER),
+             NodeSpec(topics.MOTION_MANAGER)]
+    with Graph(nodes, log_dir=tmp_path_factory.mktemp("logs"), env=ros_env(DOMAIN)) as g, \
             GraphClient("test_multicontact", domain_id=DOMAIN) as client:
         com, palm = [], []
-        client.node.create_subscription(PointStamped, "/ground_truth/com", com.append, 100)
-        client.node.create_subscription(WrenchStamped, "/ground_truth/right_hand/wrench", palm.append, 100)
-        assert client.spin_until(lambda: client.motion_state is not None, 120), g.log("motion_manager")
+        client.node.create_subscription(PointStamped, topics.GROUND_TRUTH_COM, com.append, 100)
+        client.node.create_subscription(WrenchStamped, topics.ground_truth_hand("right_hand", "wrench"),
+                                        palm.append, 100)
+        assert client.spin_until(lambda: client.motion_state is not None, 120), g.log(topics.MOTION_MANAGER)
         states = []
-        client.node.create_subscription(MotionState, "/motion_manager/state", states.append, LATCHED)
+        client.node.create_subscription(MotionState, topics.MOTION_STATE, states.append, LATCHED)
         client.request_behavior("stand")
         client.wait_sim(1.0)
         client.request_behavior("stand_manipulate")
@@ -37,16 +37,16 @@ def graph(tmp_path_factory):
 
 
 def t_of(msg) -> float:
-    return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+    return messages.stamp_seconds(msg)
 
 
 def test_contact_in_mid_air_trips_the_safeguard_and_the_robot_stays_up(graph):
     g, client, com, _, states = graph
-    res = client.set_contact("right", True, 15.0)     # the arm hangs at the side: nothing to touch
+    res = client.set_contact("right_hand", True, 15.0)     # the arm hangs at the side: nothing to touch
     assert res.success, res.message
     assert client.spin_until(lambda: client.motion_state.behavior == "multi_contact", 60)
     assert client.spin_until(lambda: client.motion_state.behavior == "stand_manipulate", 120)
-    assert "slip safeguard" in client.motion_state.message
+    assert client.motion_state.code == MotionState.SLIP_DETECTED, client.motion_state.message
     client.wait_sim(2.0)
     assert client.motion_state.behavior == "stand_manipulate"
     assert com[-1].point.z > 0.9, "the robot fell"
@@ -58,7 +58,7 @@ def test_multi_contact_on_the_box_loads_the_hand_slowly_and_leaves_safely(graph)
     client.hand_to_box()
     client.wait_sim(1.0)
     states.clear()
-    res = client.set_contact("right", True, 15.0)
+    res = client.set_contact("right_hand", True, 15.0)
     assert res.success, res.message
     assert client.spin_until(lambda: client.motion_state.behavior == "multi_contact", 60)
     t_start = client.sim_time

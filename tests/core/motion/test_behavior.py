@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import pytest
 
-from escher_core.motion import BEHAVIORS, NOT_SUPPORTED, TABLE_3_1, TRANSITIONS, check_transition
-from test_motion_helpers import PATHS, drive, inputs
+from escher_core.motion import BEHAVIORS, NOT_SUPPORTED, TABLE_3_1, TRANSITIONS, MotionCode, check_transition
+from tests.core.motion.support import PATHS, drive, inputs
 
 # Table 3.1 as printed in the thesis: Behavior | Locomotion | Manipulation | Attention
 THESIS_TABLE = """
@@ -70,8 +70,8 @@ def test_table_3_1_row_in_the_running_machines(row):
     if behavior in UNSUPPORTED:
         mm, _ = drive("stand")
         before = mm.output()
-        success, message = mm.request_behavior(behavior)
-        assert not success and "not supported yet" in message
+        reply = mm.request_behavior(behavior)
+        assert not reply.success and reply.code == MotionCode.NOT_SUPPORTED and behavior in reply.message
         assert mm.output() == before
         return
     mm, _ = drive(behavior)
@@ -113,20 +113,22 @@ def test_every_request_from_a_reachable_behavior(frm):
     for to in BEHAVIORS:
         mm, clock = drive(frm)
         before = mm.output()
-        success, message = mm.request_behavior(to)
+        reply = mm.request_behavior(to)
+        success, code, message = reply.success, reply.code, reply.message
         if to == frm:
-            assert success and "already" in message and mm.output() == before
+            assert success and code == MotionCode.OK and mm.output() == before
         elif to in UNSUPPORTED:
-            assert not success and "not supported yet" in message and mm.output() == before
+            assert not success and code == MotionCode.NOT_SUPPORTED and mm.output() == before
         elif to == "fall":
-            assert not success and "fall detection" in message and mm.output() == before
+            assert not success and code == MotionCode.DETECTION_ONLY and mm.output() == before
         elif to not in EXPECTED_LEGAL[frm]:
-            assert not success and "illegal" in message, (frm, to, message)
-            assert mm.output() == before
+            assert not success and code == MotionCode.ILLEGAL_TRANSITION, (frm, to, message)
+            assert frm in message and to in message and mm.output() == before
         elif (frm, to) == ("stand_manipulate", "multi_contact"):
             # the legal way in is signalling a hand contact
-            assert not success and "set_contact" in message and mm.output() == before
-            assert mm.set_contact("right", True, 15.0)[0] and mm.behavior == "multi_contact"
+            assert not success and code == MotionCode.NEEDS_CONTACT and "set_contact" in message
+            assert mm.output() == before
+            assert mm.set_contact("right_hand", True, 15.0).success and mm.behavior == "multi_contact"
         elif (frm, to) == ("multi_contact", "stand_manipulate"):
             assert success and mm.behavior == "multi_contact"   # deloading first
             clock.run(3.0, until=lambda o: o.behavior == "stand_manipulate")
@@ -145,7 +147,7 @@ def test_fall_is_detected_from_every_balancing_behavior():
         clock.run(0.2, inputs(dcm=(0.5, 0.0)))
         assert mm.behavior == "fall", frm
         out = mm.output()
-        assert not out.controller_active and out.contacts == {} and "fall detected" in out.message
+        assert not out.controller_active and out.contacts == {} and out.code == MotionCode.FALL_DETECTED
         assert not any(h.in_contact for h in out.hands.values())
 
 

@@ -2,26 +2,26 @@
 (/clock from the bag): the live service on the replayed sensors gives the recorded mu_s."""
 from __future__ import annotations
 
-from pathlib import Path
 
 import pytest
 from escher_interfaces.msg import FrictionEstimate
 from escher_interfaces.srv import EstimateFriction
 from std_srvs.srv import Trigger
 
+from escher_core import topics
 from escher_core.bag.reader import BagReader
-from rosgraph import NodeProcess, Probe
+from tests.graph.support import ROOT, NodeProcess, Probe, domain
 
 pytestmark = pytest.mark.dds
-DOMAIN = 69
-SAMPLE = Path(__file__).resolve().parents[1] / "bags" / "escher_k2_estimate.mcap"
-REPLAYED = ["/joint_states", "/pelvis/odom", "/left_ankle_ft/wrench", "/right_ankle_ft/wrench",
-            "/pelvis_imu/imu", "/motion_manager/state"]   # not the recorded estimator's own topics
+DOMAIN = domain("bag_replay")
+SAMPLE = ROOT / "bags" / "escher_k2_estimate.mcap"
+# not the recorded estimator's own topics (a bag stores resolved names)
+REPLAYED = [topics.absolute(t) for t in (*topics.SENSORS, topics.MOTION_STATE)]
 
 
 def recorded_result():
     with BagReader(SAMPLE) as reader:
-        return [m for _, _, m in reader.messages(["/friction_estimator/result"])][-1]
+        return [m for _, _, m in reader.messages([topics.absolute(topics.ESTIMATE_RESULT)])][-1]
 
 
 def recorded_request(start_time: float = 0.0) -> EstimateFriction.Request:
@@ -42,7 +42,7 @@ def schedule(probe, client, request):
 
 
 def resume(probe) -> None:
-    response = probe.call(Trigger, "/bag_player/resume", Trigger.Request())
+    response = probe.call(Trigger, topics.PLAYER_RESUME, Trigger.Request())
     assert response.success, response.message
 
 
@@ -57,10 +57,10 @@ def test_replay_into_the_live_estimator_gives_the_recorded_mu_s(rate):
     while it runs, and afterwards one for a start tick in the past, are refused."""
     recorded = recorded_result()
     with NodeProcess("escher_friction.friction_estimator", DOMAIN) as estimator, Probe(DOMAIN) as probe:
-        client = probe.node.create_client(EstimateFriction, "/friction_estimator/estimate")
+        client = probe.node.create_client(EstimateFriction, topics.ESTIMATE)
         assert client.wait_for_service(timeout_sec=60), estimator.output()
         progress = []
-        probe.node.create_subscription(FrictionEstimate, "/friction_estimator/progress", progress.append, 1000)
+        probe.node.create_subscription(FrictionEstimate, topics.ESTIMATE_PROGRESS, progress.append, 1000)
         player_params = {"bag": str(SAMPLE), "rate": rate, "topics": REPLAYED, "start_paused": True,
                          "wait_for_subscribers": True}
         with NodeProcess("escher_bringup.bag_player", DOMAIN, player_params):
@@ -70,11 +70,11 @@ def test_replay_into_the_live_estimator_gives_the_recorded_mu_s(rate):
             assert not call.done(), f"the run ended at once: {call.result().message}"
             second = client.call_async(recorded_request())
             assert probe.spin_until(second.done, 30)
-            assert not second.result().success and "already running" in second.result().message
+            assert not second.result().success and second.result().code == FrictionEstimate.BUSY
             assert probe.spin_until(call.done, 300), estimator.output()[-3000:]
             late = client.call_async(recorded_request(recorded.start_time))
             assert probe.spin_until(late.done, 30)
-    assert not late.result().success and "in the past" in late.result().message, late.result().message
+    assert not late.result().success and late.result().code == FrictionEstimate.START_TIME_PAST, late.result().message
     response, last = call.result(), progress[-1]
     assert response.success, (f"{response.message}; {last.ticks} ticks used, {last.dropped_ticks} dropped "
                               f"incomplete, last at {last.elapsed:.3f} s")

@@ -1,7 +1,9 @@
-"""Test helpers: node processes on an isolated DDS domain, and a probe node in the test process.
+"""Helpers of the DDS tests: node processes on an isolated DDS domain, and a probe node in the
+test process (no tests here).
 
 Every test that talks DDS starts the real node executables as separate processes, with its own
-ROS_DOMAIN_ID and localhost-only discovery, and talks to them from a probe node in its own rclpy
+ROS_DOMAIN_ID (DOMAINS: one id per test subject, written once, so that two tests of one run never
+share a domain) and localhost-only discovery, and talks to them from a probe node in its own rclpy
 context on the same domain.
 """
 from __future__ import annotations
@@ -10,15 +12,36 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
-import rclpy
-from rclpy.context import Context
-from rclpy.executors import SingleThreadedExecutor
+from escher_ros.session import Session
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 LOGS = ROOT / "build" / "test-logs"
+
+# the DDS domain of each test subject (ROS_DOMAIN_ID 0-101 on Linux)
+DOMAINS: dict[str, int] = {
+    "motion_manager": 31,
+    "control_node": 41, "control_node_no_motion_manager": 42,
+    "bag_recorder_sigint": 50, "bag_recorder_sigterm": 51, "bag_recorder_errors": 52,
+    "bag_player": 53, "bag_player_window": 54, "bag_player_errors": 55,
+    "bag_recorder_stall_shallow": 56, "bag_recorder_stall_deep": 57, "bag_recorder_sim_time": 58,
+    "node_parameters": 59,
+    "comms_manager": 61, "comms_manager_errors": 60,
+    "friction_estimator": 62,
+    "control_node_table": 63,
+    "multicontact": 65,
+    "end_to_end": 66, "end_to_end_offline": 67, "end_to_end_large_step": 68,
+    "bag_replay": 69,
+}
+assert len(set(DOMAINS.values())) == len(DOMAINS), "two test subjects share a DDS domain"
+
+
+def domain(subject: str) -> int:
+    """The DDS domain of a test subject; KeyError listing the known subjects."""
+    if subject not in DOMAINS:
+        raise KeyError(f"no DDS domain for {subject!r}; known: {', '.join(DOMAINS)}")
+    return DOMAINS[subject]
 
 
 def ros_env(domain_id: int) -> dict[str, str]:
@@ -81,42 +104,14 @@ class NodeProcess:
         self.log.close()
 
 
-class Probe:
+class Probe(Session):
     """A node in the test process, in its own rclpy context on the given domain."""
+
+    spin_period = 0.01
 
     def __init__(self, domain_id: int, name: str = "test_probe"):
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-        self.context = Context()
-        rclpy.init(context=self.context, domain_id=domain_id)
-        self.node = rclpy.create_node(name, context=self.context)
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-
-    def spin_until(self, predicate, timeout: float) -> bool:
-        """Spin until predicate() is true or `timeout` s of wall time have passed."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if predicate():
-                return True
-            self.executor.spin_once(timeout_sec=0.01)
-        return bool(predicate())
+        super().__init__(name, domain_id)
 
     def call(self, srv_type, name: str, request, timeout: float = 20.0):
-        client = self.node.create_client(srv_type, name)
-        if not client.wait_for_service(timeout_sec=timeout):
-            raise TimeoutError(f"service {name} not available")
-        future = client.call_async(request)
-        if not self.spin_until(future.done, timeout):
-            raise TimeoutError(f"service {name} did not answer in {timeout} s")
-        return future.result()
-
-    def close(self) -> None:
-        self.executor.shutdown()
-        self.node.destroy_node()
-        rclpy.shutdown(context=self.context)
-
-    def __enter__(self) -> "Probe":
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
+        return super().call(srv_type, name, request, timeout)

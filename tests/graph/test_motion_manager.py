@@ -1,7 +1,8 @@
 """The motion_manager node over real DDS: a separate process, services and latched topics.
 
-The test process plays the sensor side (/clock, /joint_states, /pelvis/odom of a robot standing
+The test process plays the sensor side (/clock, joint_states, pelvis/odom of a robot standing
 still, or moving its right elbow) so that the node's own Pinocchio kinematics feed the core.
+Refusals and state changes are checked by their codes (MotionState's constants).
 """
 from __future__ import annotations
 
@@ -10,7 +11,6 @@ import os
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,12 +18,14 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from escher_core.model import RobotModel
+from escher_core import messages, topics
+from escher_core.model import RobotModel, names
+from escher_interfaces.msg import MotionState as M
+from tests.graph.support import domain, ros_env
 
 pytestmark = pytest.mark.dds
 
-DOMAIN = 31
-ROOT = Path(__file__).resolve().parents[1]
+DOMAIN = domain("motion_manager")
 LATCHED = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=2,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 RELIABLE = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
@@ -46,17 +48,17 @@ class Harness:
         self.ex = SingleThreadedExecutor(context=self.ctx)
         self.ex.add_node(self.node)
         n = self.node
-        self.set_behavior = n.create_client(SetBehavior, "/motion_manager/set_behavior")
-        self.set_contact = n.create_client(SetContact, "/motion_manager/set_contact")
-        self.suspend = n.create_client(SetBool, "/motion_manager/suspend_slip_safeguard")
+        self.set_behavior = n.create_client(SetBehavior, topics.SET_BEHAVIOR)
+        self.set_contact = n.create_client(SetContact, topics.SET_CONTACT)
+        self.suspend = n.create_client(SetBool, topics.SUSPEND_SLIP_SAFEGUARD)
         self.states, self.wrenches, self.contact_sets, self.active = [], [], [], []
-        n.create_subscription(MotionState, "/motion_manager/state", self.states.append, LATCHED)
-        n.create_subscription(HandWrenchSetpoint, "/motion_manager/hand_wrench", self.wrenches.append, LATCHED)
-        n.create_subscription(ContactSet, "/motion_manager/contact_set", self.contact_sets.append, LATCHED)
-        n.create_subscription(Bool, "/motion_manager/controller_active", self.active.append, LATCHED)
-        self.pub_js = n.create_publisher(JointState, "/joint_states", RELIABLE)
-        self.pub_odom = n.create_publisher(Odometry, "/pelvis/odom", RELIABLE)
-        self.pub_clock = n.create_publisher(Clock, "/clock", RELIABLE)
+        n.create_subscription(MotionState, topics.MOTION_STATE, self.states.append, LATCHED)
+        n.create_subscription(HandWrenchSetpoint, topics.MOTION_HAND_WRENCH, self.wrenches.append, LATCHED)
+        n.create_subscription(ContactSet, topics.CONTACT_SET, self.contact_sets.append, LATCHED)
+        n.create_subscription(Bool, topics.CONTROLLER_ACTIVE, self.active.append, LATCHED)
+        self.pub_js = n.create_publisher(JointState, topics.JOINT_STATES, RELIABLE)
+        self.pub_odom = n.create_publisher(Odometry, topics.ODOMETRY, RELIABLE)
+        self.pub_clock = n.create_publisher(Clock, topics.CLOCK, RELIABLE)
         self.model = RobotModel()
         q = self.model.neutral_q()
         self.model.update(q, np.zeros(self.model.nv))
@@ -96,7 +98,7 @@ class Harness:
             stamp = Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
             self.pub_clock.publish(self.types["Clock"](clock=stamp))
             od = self.types["Odometry"]()
-            od.header.stamp, od.header.frame_id, od.child_frame_id = stamp, "world", "pelvis"
+            od.header.stamp, od.header.frame_id, od.child_frame_id = stamp, names.WORLD_FRAME, names.BASE_FRAME
             od.pose.pose.position.x, od.pose.pose.position.y, od.pose.pose.position.z = (float(v) for v in self.q[:3])
             od.pose.pose.orientation.y = math.sin(tilt / 2)
             od.pose.pose.orientation.w = math.cos(tilt / 2)
@@ -120,12 +122,10 @@ class Harness:
 
 @pytest.fixture(scope="module")
 def graph():
-    env = dict(os.environ, ROS_DOMAIN_ID=str(DOMAIN), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "escher_motion.motion_manager", "--ros-args",
-         "--params-file", str(ROOT / "config" / "motion_manager.yaml"), "-p", "min_stand_time:=0.2"],
-        env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = subprocess.Popen(   # the defaults of config/motion_manager.yaml, with a shorter stand
+        [sys.executable, "-m", "escher_motion.motion_manager", "--ros-args", "-p", "min_stand_time:=0.2"],
+        env=ros_env(DOMAIN), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     h = Harness()
     try:
         for client in (h.set_behavior, h.set_contact, h.suspend):
@@ -150,7 +150,7 @@ def last(msgs):
 
 def test_initial_state_is_latched(graph):
     from rcl_interfaces.srv import GetParameters
-    client = graph.node.create_client(GetParameters, "/motion_manager/get_parameters")
+    client = graph.node.create_client(GetParameters, topics.get_parameters(topics.MOTION_MANAGER))
     assert client.wait_for_service(timeout_sec=10.0)
     r = graph.call(client, GetParameters.Request(names=["use_sim_time", "slip_velocity_threshold",
                                                         "min_stand_time"]))
@@ -165,20 +165,23 @@ def test_initial_state_is_latched(graph):
 
 def test_malformed_illegal_and_unsupported_requests_change_nothing(graph):
     n_states = len(graph.states)
-    for name, expect in [("jump", "unknown behavior 'jump'"), ("", "unknown behavior"),
-                         ("stand_manipulate", "illegal transition stand_prep -> stand_manipulate"),
-                         ("multi_contact", "illegal"), ("walk", "not supported yet"),
-                         ("get_up", "not supported yet"), ("fall", "fall detection"),
-                         ("stand", "no state estimate")]:
+    for name, code, expect in [("jump", M.INVALID_REQUEST, "'jump'"), ("", M.INVALID_REQUEST, "stand_prep"),
+                               ("stand_manipulate", M.ILLEGAL_TRANSITION, "stand_prep -> stand_manipulate"),
+                               ("multi_contact", M.ILLEGAL_TRANSITION, "multi_contact"),
+                               ("walk", M.NOT_SUPPORTED, "walk"), ("get_up", M.NOT_SUPPORTED, "get_up"),
+                               ("fall", M.DETECTION_ONLY, "fall"), ("stand", M.NO_STATE_ESTIMATE, "stand")]:
         r = graph.behavior(name)
-        assert not r.success and expect in r.message, (name, r.message)
+        assert not r.success and r.code == code and expect in r.message, (name, r.message)
         assert r.behavior == "stand_prep"
-    for hand, force, expect in [("middle", 15.0, "unknown hand"), ("right", float("nan"), "finite"),
-                                ("right", -1.0, ">= 0 N"), ("right", 15.0, "stand_manipulate")]:
+    for hand, force, code, expect in [("middle", 15.0, M.INVALID_REQUEST, "accepted: left_hand, right_hand"),
+                                      ("right", 15.0, M.INVALID_REQUEST, "accepted: left_hand, right_hand"),
+                                      ("right_hand", float("nan"), M.INVALID_REQUEST, "normal_force"),
+                                      ("right_hand", -1.0, M.INVALID_REQUEST, "normal_force"),
+                                      ("right_hand", 15.0, M.WRONG_BEHAVIOR, "stand_prep")]:
         r = graph.contact(hand, True, force)
-        assert not r.success and expect in r.message, (hand, force, r.message)
+        assert not r.success and r.code == code and expect in r.message, (hand, force, r.message)
     r = graph.call(graph.suspend, graph.types["SetBool"].Request(data=True))
-    assert not r.success and "multi_contact" in r.message
+    assert not r.success and "multi_contact" in r.message      # std_srvs/SetBool has no code
     graph.spin(0.3)
     assert len(graph.states) == n_states and last(graph.states).behavior == "stand_prep"
 
@@ -203,26 +206,27 @@ def test_stand_manipulate_multi_contact_and_back(graph):
     assert dict(zip(last(graph.contact_sets).names, last(graph.contact_sets).weights)) == \
         {"left_foot": 1.0, "right_foot": 1.0}
     r = graph.behavior("stand_manipulate")
-    assert not r.success and "stood for" in r.message          # not yet a stable stand of 0.2 s
+    assert not r.success and r.code == M.NOT_STABLE, r.message  # not yet a stable stand of 0.2 s
     graph.stream(0.3)
     assert graph.behavior("stand_manipulate").success
-    assert not graph.behavior("multi_contact").success           # needs a signalled hand contact
+    assert graph.behavior("multi_contact").code == M.NEEDS_CONTACT   # needs a signalled hand contact
     t0 = graph.t
-    r = graph.contact("right", True, 15.0)
+    r = graph.contact("right_hand", True, 15.0)
     assert r.success, r.message
     graph.stream(2.0)
     s = last(graph.states)
     assert (s.behavior, s.locomotion, s.manipulation) == ("multi_contact", "multi_contact", "multi_contact")
-    assert list(s.contacts) == ["right"] and s.contact_weights[0] == pytest.approx(1.0)
-    right = [w for w in graph.wrenches if w.hand == "right"]
+    assert list(s.contacts) == ["right_hand"] and s.contact_weights[0] == pytest.approx(1.0)
+    right = [w for w in graph.wrenches if w.hand == "right_hand"]
     assert right[-1].wrench.force.z == pytest.approx(15.0) and right[-1].weight == pytest.approx(1.0)
+    assert right[-1].header.frame_id == names.CONTACT_FRAMES["right_hand"]
     first_full = next(w for w in right if w.wrench.force.z >= 15.0 - 1e-9)
-    t_full = first_full.header.stamp.sec + first_full.header.stamp.nanosec * 1e-9
+    t_full = messages.stamp_seconds(first_full)
     assert t_full - t0 >= 1.0                                    # loaded to 15 N over >= 1 s
     cs = last(graph.contact_sets)
     assert dict(zip(cs.names, cs.weights))["right_hand"] == pytest.approx(1.0)
     r = graph.behavior("stand")
-    assert not r.success and "illegal" in r.message
+    assert not r.success and r.code == M.ILLEGAL_TRANSITION
     r = graph.behavior("stand_manipulate")
     assert r.success and r.behavior == "multi_contact"           # deloading first
     graph.stream(2.0, until=lambda: graph.states and graph.states[-1].behavior == "stand_manipulate")
@@ -233,25 +237,25 @@ def test_stand_manipulate_multi_contact_and_back(graph):
 
 def test_hand_moving_in_contact_trips_the_safeguard(graph):
     assert last(graph.states).behavior == "stand_manipulate"
-    assert graph.contact("right", True, 15.0).success
+    assert graph.contact("right_hand", True, 15.0).success
     graph.stream(0.3)
     assert last(graph.states).behavior == "multi_contact"
     graph.stream(0.5, elbow_rate=1.0,
                  until=lambda: graph.states[-1].behavior != "multi_contact")
     s = last(graph.states)
     assert s.behavior == "stand_manipulate" and list(s.contacts) == []
-    assert "slip safeguard" in s.message and "right" in s.message
+    assert s.code == M.SLIP_DETECTED and "right_hand" in s.message
     assert last(graph.active).data is True
 
 
 def test_late_joiner_gets_the_state_and_tilt_is_a_fall(graph):
     from escher_interfaces.msg import MotionState
     got = []
-    sub = graph.node.create_subscription(MotionState, "/motion_manager/state", got.append, LATCHED)
+    sub = graph.node.create_subscription(MotionState, topics.MOTION_STATE, got.append, LATCHED)
     graph.spin(1.0)
     assert got and got[-1].behavior == "stand_manipulate"
     graph.node.destroy_subscription(sub)
     graph.stream(0.3, tilt=0.8)
     s = last(graph.states)
-    assert s.behavior == "fall" and "tilt" in s.message
+    assert s.behavior == "fall" and s.code == M.FALL_DETECTED and "tilt" in s.message
     assert last(graph.active).data is False and list(last(graph.contact_sets).names) == []

@@ -9,19 +9,19 @@ import sys
 
 import pytest
 
-from rosgraph import ros_env
+from tests.graph.support import domain, ros_env
 
 pytestmark = [pytest.mark.dds, pytest.mark.slow]
 MU_S, MU_K = 0.5, 0.4
 
 
-def escher(*args: str, domain: int, timeout: float = 2400) -> subprocess.CompletedProcess:
+def escher(*args: str, domain_id: int, timeout: float = 2400) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "escher_bringup.cli", *args], capture_output=True, text=True,
-                          timeout=timeout, env=ros_env(domain))
+                          timeout=timeout, env=ros_env(domain_id))
 
 
-def demo(domain: int, *args: str) -> dict:
-    out = escher("demo", "--json", "--mu-s", str(MU_S), "--mu-k", str(MU_K), *args, domain=domain)
+def demo(domain_id: int, *args: str) -> dict:
+    out = escher("demo", "--json", "--mu-s", str(MU_S), "--mu-k", str(MU_K), *args, domain_id=domain_id)
     assert out.returncode == 0, out.stderr[-4000:]
     return json.loads(out.stdout.strip().splitlines()[-1])
 
@@ -29,7 +29,7 @@ def demo(domain: int, *args: str) -> dict:
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):
     folder = tmp_path_factory.mktemp("e2e")
-    result = demo(66, "--normal-force", "15", "--step", "0.5", "--record", str(folder / "run"),
+    result = demo(domain("end_to_end"), "--normal-force", "15", "--step", "0.5", "--record", str(folder / "run"),
                   "--plot", str(folder / "run.png"))
     return result, folder
 
@@ -45,7 +45,7 @@ def test_estimate_lies_in_the_thesis_window_and_widens_the_cone(recorded):
 
 def test_offline_estimate_of_the_recorded_run_equals_the_live_one(recorded):
     result, folder = recorded
-    out = escher("bag", "estimate", str(folder / "run"), "--json", domain=67, timeout=600)
+    out = escher("bag", "estimate", str(folder / "run"), "--json", domain_id=domain("end_to_end_offline"), timeout=600)
     assert out.returncode == 0, out.stderr
     offline = json.loads(out.stdout)
     assert offline["mu_s"] == pytest.approx(result["mu_s_estimate"], abs=1e-6)
@@ -53,7 +53,7 @@ def test_offline_estimate_of_the_recorded_run_equals_the_live_one(recorded):
 
 
 def test_a_large_step_underestimates():
-    result = demo(68, "--normal-force", "15", "--step", "2.0")   # thesis 5.4.2: 0.429 at k = 2 N
+    result = demo(domain("end_to_end_large_step"), "--normal-force", "15", "--step", "2.0")   # thesis 5.4.2: 0.429 at k = 2 N
     assert result["success"] and not result["fell"]
     assert result["mu_s_estimate"] < MU_S
     assert result["controller_mu_after"] == pytest.approx(result["mu_s_estimate"], abs=1e-12)

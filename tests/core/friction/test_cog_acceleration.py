@@ -3,13 +3,14 @@ calibration second is the minimum-variance one, and it beats the thesis's equal 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from escher_core.friction.cog_acceleration import (CogAcceleration, imu_weight_from_setting,
                                                    inverse_variance_weight)
-from escher_core.friction.observer import ObserverConfig
+from escher_core.friction.config import EstimatorConfig
 
 DT = 0.001        # s
 SWAY = 0.002      # m/s^2, amplitude of the true CoG sway (0.5 Hz)
@@ -73,7 +74,9 @@ def test_a_fixed_weight_is_kept_through_the_calibration():
 @pytest.mark.parametrize("bad", [1.5, -0.2, math.nan])
 def test_a_weight_outside_0_1_is_refused_with_what_is_accepted(bad):
     with pytest.raises(ValueError, match=r"must be in \[0, 1\]"):
-        ObserverConfig(imu_weight=bad)
+        replace(EstimatorConfig.load().observer(), imu_weight=bad)
+    with pytest.raises(ValueError, match=r"must be in \[0, 1\]"):
+        EstimatorConfig.load().observer(bad)
     with pytest.raises(ValueError, match=r"must be in \[0, 1\]"):
         imu_weight_from_setting(bad)
 
@@ -89,6 +92,7 @@ def test_a_bag_keeps_the_fusion_it_was_recorded_with():
     from types import SimpleNamespace
 
     from escher_core.friction.offline import recorded_observer
-    assert recorded_observer(SimpleNamespace()).imu_weight == 0.5
-    assert recorded_observer(SimpleNamespace(imu_weight_setting=-1.0)).imu_weight is None
-    assert recorded_observer(SimpleNamespace(imu_weight_setting=0.25)).imu_weight == 0.25
+    config = EstimatorConfig.load()
+    assert recorded_observer(SimpleNamespace(), config).imu_weight == 0.5
+    assert recorded_observer(SimpleNamespace(imu_weight_setting=-1.0), config).imu_weight is None
+    assert recorded_observer(SimpleNamespace(imu_weight_setting=0.25), config).imu_weight == 0.25

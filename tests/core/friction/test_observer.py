@@ -6,8 +6,10 @@ import pytest
 
 from escher_core.friction.hand_force import (GRAVITY, ground_force_on_foot, hand_force_world,
                                              mass_below_joint)
-from escher_core.friction.observer import HandForceObserver, ObserverConfig
+from escher_core.friction.config import EstimatorConfig
+from escher_core.friction.observer import HandForceObserver
 from escher_core.friction.ticks import SensorTick
+from escher_core.model import names
 from escher_core.model.robot_model import RobotModel
 from escher_core.paths import robot_description
 from escher_core.sim.world import EscherWorld
@@ -24,7 +26,7 @@ def test_eq_5_3_balances_a_static_robot():
 
 
 def test_foot_below_the_sensor_adds_its_weight():
-    m_foot = mass_below_joint(robot_description("escher.urdf"), "r_ankle_ft")
+    m_foot = mass_below_joint(robot_description("escher.urdf"), names.ANKLE_FT_FRAMES["right_foot"])
     assert 0.05 < m_foot < 3.0
     g = ground_force_on_foot(np.array([0.0, 0.0, 100.0]), np.eye(3), m_foot)
     assert g == pytest.approx([0.0, 0.0, 100.0 - m_foot * GRAVITY[2]])
@@ -33,7 +35,7 @@ def test_foot_below_the_sensor_adds_its_weight():
 def tick_of(world: EscherWorld) -> SensorTick:
     s, imu = world.state(), world.imu()
     return SensorTick(t=world.time, stamp_ns=int(round(world.time * 1e9)), q=s.q, v=s.v,
-                      ft={side: world.ankle_wrench(side) for side in ("left", "right")},
+                      ft={names.foot(side): world.ankle_wrench(side) for side in names.SIDES},
                       specific_force=imu.specific_force, gyro=imu.angular_velocity,
                       imu_orientation=imu.orientation)
 
@@ -43,16 +45,16 @@ def test_observer_recovers_a_push_on_the_palm(force):
     """Robot in joint hold (sensor noise on); a known world force on the palm for 1.5 s: the
     observer, which reads only sensors and the model, finds it within 1 N per axis."""
     world = EscherWorld("standing")
-    observer = HandForceObserver(RobotModel(), "right", ObserverConfig(dt=world.dt))
+    observer = HandForceObserver(RobotModel(), "right_hand", EstimatorConfig.load(dt=world.dt).observer())
     estimates = []
     for i in range(3000):
         if i == 1500:
-            world.apply_wrench("r_palm", force, (0.0, 0.0, 0.0), 1.5)
+            world.apply_wrench(names.CONTACT_FRAMES["right_hand"], force, (0.0, 0.0, 0.0), 1.5)
         world.step(world.joint_hold_efforts())
         f = observer(tick_of(world))
         if i >= 2500:
             estimates.append(f)
-    _, palm_rotation = world.frame_pose("r_palm")
+    _, palm_rotation = world.frame_pose(names.CONTACT_FRAMES["right_hand"])
     expected = palm_rotation.T @ np.asarray(force)
     assert np.mean(estimates, axis=0) == pytest.approx(expected, abs=1.0)
     world.close()

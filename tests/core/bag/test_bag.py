@@ -1,17 +1,10 @@
 """escher_core.bag: MCAP bags written and read without any ROS process.
 
-Messages are real ROS messages (rclpy's generated classes, serialized by rclpy's typesupport)
-so the tests check that the rosbags type store, built from the .msg files, agrees byte for byte
-with the compiled interfaces. No mocks: every bag is a real file, damaged copies are real files.
+Messages are real ROS messages (tests/core/bag/samples.py). No mocks: every bag is a real file,
+damaged copies are real files.
 """
 from __future__ import annotations
 
-import importlib.util
-import json
-import os
-import struct
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -21,80 +14,11 @@ from escher_core.bag import (BagError, BagReader, BagWriter, Pacer, bag_info, ma
                              playback_window, read_messages, record_qos, replay_qos)
 from escher_core.bag import crc
 
-from builtin_interfaces.msg import Time
-from escher_interfaces.msg import FrictionEstimate, MotionState
-from geometry_msgs.msg import WrenchStamped
-from nav_msgs.msg import Odometry
-from sensor_msgs.msg import Imu, JointState
+from escher_interfaces.msg import FrictionEstimate
+from sensor_msgs.msg import JointState
 from std_msgs.msg import String
-
-ESCHER = [sys.executable, "-m", "escher_bringup.cli"]
-LATCHED = make_qos(durability="transient_local", depth=1)
-
-
-def stamp(t_ns: int) -> Time:
-    return Time(sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000)
-
-
-def joint_state(i: int, t_ns: int) -> JointState:
-    return JointState(header=_header(t_ns), name=[f"j{k}" for k in range(38)],
-                      position=[0.001 * i + k for k in range(38)], velocity=[-0.5 * i] * 38,
-                      effort=[float(k) for k in range(38)])
-
-
-def _header(t_ns: int):
-    from std_msgs.msg import Header
-    return Header(stamp=stamp(t_ns), frame_id="pelvis")
-
-
-def wrench(t_ns: int, fz: float) -> WrenchStamped:
-    m = WrenchStamped(header=_header(t_ns))
-    m.wrench.force.x, m.wrench.force.z, m.wrench.torque.y = 1.5, fz, -0.25
-    return m
-
-
-def progress(t_ns: int, k: int) -> FrictionEstimate:
-    return FrictionEstimate(header=_header(t_ns), hand="left", state=FrictionEstimate.RUNNING,
-                            f_t_desired=2.0 * k, f_n_desired=40.0, f_t=1.9 * k, f_n=39.5,
-                            mu=1.9 * k / 39.5, mu_s=0.0, f_t_max=1.9 * k, f_n_at_max=39.5,
-                            t_max=0.01 * k, elapsed=0.01 * k, slip_detected=False,
-                            message=f"step {k}")
-
-
-def sample_messages() -> list[tuple[str, str, object, list]]:
-    """(topic, type, rclpy message, offered qos) covering std, sensor, nav and escher types."""
-    odom = Odometry(header=_header(5), child_frame_id="pelvis")
-    odom.pose.pose.position.z, odom.pose.pose.orientation.w = 1.02, 1.0
-    odom.pose.covariance = [0.1 * k for k in range(36)]
-    imu = Imu(header=_header(6))
-    imu.linear_acceleration.z, imu.angular_velocity.x = 9.81, 0.003
-    state = MotionState(header=_header(7), behavior="stand_manipulate", locomotion="stand",
-                        manipulation="reach", attention="left_hand", contacts=["left"],
-                        contact_weights=[0.35], message="contact made")
-    return [
-        ("/note", "std_msgs/msg/String", String(data="héllo bag"), [make_qos()]),
-        ("/joint_states", "sensor_msgs/msg/JointState", joint_state(3, 4), [make_qos()]),
-        ("/left_ankle_ft/wrench", "geometry_msgs/msg/WrenchStamped", wrench(8, 512.25),
-         [make_qos()]),
-        ("/pelvis_imu/imu", "sensor_msgs/msg/Imu", imu, [make_qos()]),
-        ("/pelvis/odom", "nav_msgs/msg/Odometry", odom, [make_qos()]),
-        ("/motion_manager/state", "escher_interfaces/msg/MotionState", state, [LATCHED]),
-        ("/friction_estimator/progress", "escher_interfaces/msg/FrictionEstimate",
-         progress(9, 3), [make_qos()]),
-    ]
-
-
-def write_sample(path: Path) -> list[tuple[str, str, object, bytes]]:
-    """Writes sample_messages(); returns (topic, type, message, the CDR bytes written)."""
-    written = []
-    with BagWriter(path) as w:
-        for topic, msgtype, _, qos in sample_messages():
-            w.add_topic(topic, msgtype, qos)
-        for k, (topic, msgtype, msg, _) in enumerate(sample_messages()):
-            data = serialize_message(msg)  # CDR padding bytes are not zeroed: keep these bytes
-            w.write_cdr(topic, 1_000_000_000 + k * 1_000_000, data)
-            written.append((topic, msgtype, msg, data))
-    return written
+from tests.core.bag.samples import (JOINT_STATES, LATCHED, LEFT_FT, MOTION_STATE, ODOM, PROGRESS, RIGHT_FT,
+                                    _damaged, big_bag, joint_state, stamp, write_sample)
 
 
 @pytest.fixture()
@@ -105,24 +29,6 @@ def sample_bag(tmp_path) -> Path:
 @pytest.fixture()
 def written(sample_bag):
     return write_sample(sample_bag)
-
-
-def big_bag(path: Path, n: int = 6000) -> Path:
-    """A 1 kHz run with joint states and both ankle wrenches (several MCAP chunks)."""
-    with BagWriter(path) as w:
-        w.add_topic("/joint_states", "sensor_msgs/msg/JointState", [make_qos()])
-        w.add_topic("/left_ankle_ft/wrench", "geometry_msgs/msg/WrenchStamped", [make_qos()])
-        w.add_topic("/right_ankle_ft/wrench", "geometry_msgs/msg/WrenchStamped", [make_qos()])
-        w.add_topic("/friction_estimator/progress", "escher_interfaces/msg/FrictionEstimate",
-                    [make_qos()])
-        for i in range(n):
-            t = 2_000_000_000 + i * 1_000_000
-            w.write_cdr("/joint_states", t, serialize_message(joint_state(i, t)))
-            w.write_cdr("/left_ankle_ft/wrench", t, serialize_message(wrench(t, 400.0 + i % 7)))
-            w.write_cdr("/right_ankle_ft/wrench", t, serialize_message(wrench(t, 380.0 - i % 5)))
-            if i % 10 == 0:
-                w.write_cdr("/friction_estimator/progress", t, serialize_message(progress(t, i // 10)))
-    return path
 
 
 # ---------------------------------------------------------------- round trip and info
@@ -139,15 +45,15 @@ def test_round_trip_real_messages_byte_exact_and_equal(sample_bag, written):
         assert obj.__msgtype__ == msgtype
     by_topic = {t: m for t, _, m in decoded}
     assert by_topic["/note"].data == "héllo bag"
-    js = by_topic["/joint_states"]
+    js = by_topic[JOINT_STATES]
     assert js.name[37] == "j37" and js.position[5] == pytest.approx(5.003)
     assert js.header.stamp.nanosec == 4 and js.header.frame_id == "pelvis"
-    assert by_topic["/left_ankle_ft/wrench"].wrench.force.z == 512.25
-    assert by_topic["/pelvis/odom"].pose.covariance[35] == pytest.approx(3.5)
-    fe = by_topic["/friction_estimator/progress"]
-    assert (fe.hand, fe.f_t, fe.message) == ("left", pytest.approx(5.7), "step 3")
-    ms = by_topic["/motion_manager/state"]
-    assert list(ms.contacts) == ["left"] and ms.contact_weights[0] == pytest.approx(0.35)
+    assert by_topic[LEFT_FT].wrench.force.z == 512.25
+    assert by_topic[ODOM].pose.covariance[35] == pytest.approx(3.5)
+    fe = by_topic[PROGRESS]
+    assert (fe.hand, fe.f_t, fe.message) == ("left_hand", pytest.approx(5.7), "step 3")
+    ms = by_topic[MOTION_STATE]
+    assert list(ms.contacts) == ["left_hand"] and ms.contact_weights[0] == pytest.approx(0.35)
     # the rosbags object serialized again decodes in rclpy to the original: same definitions
     with BagReader(sample_bag) as r:
         for (topic, msgtype, msg, _), (_, _, obj) in zip(written, decoded):
@@ -169,22 +75,22 @@ def test_info_counts_types_duration_qos(tmp_path):
     path = big_bag(tmp_path / "big", n=3000)
     info = bag_info(path, verify=True)
     assert info.message_count == 3000 * 3 + 300
-    assert info.topics["/joint_states"].count == 3000
-    assert info.topics["/right_ankle_ft/wrench"].msgtype == "geometry_msgs/msg/WrenchStamped"
-    assert info.topics["/friction_estimator/progress"].count == 300
+    assert info.topics[JOINT_STATES].count == 3000
+    assert info.topics[RIGHT_FT].msgtype == "geometry_msgs/msg/WrenchStamped"
+    assert info.topics[PROGRESS].count == 300
     assert info.start_ns == 2_000_000_000 and info.end_ns == 2_000_000_000 + 2999 * 1_000_000
     assert info.duration == pytest.approx(2.999, abs=1e-9)
-    assert info.topics["/joint_states"].offered_qos == (make_qos(),)
+    assert info.topics[JOINT_STATES].offered_qos == (make_qos(),)
     d = info.as_dict()
-    assert d["topics"]["/joint_states"] == {"type": "sensor_msgs/msg/JointState", "count": 3000}
+    assert d["topics"][JOINT_STATES] == {"type": "sensor_msgs/msg/JointState", "count": 3000}
 
 
 def test_latched_qos_is_stored(sample_bag, written):
     info = bag_info(sample_bag)
-    assert info.topics["/motion_manager/state"].offered_qos == (LATCHED,)
-    assert replay_qos(info.topics["/motion_manager/state"].offered_qos).durability.name == \
+    assert info.topics[MOTION_STATE].offered_qos == (LATCHED,)
+    assert replay_qos(info.topics[MOTION_STATE].offered_qos).durability.name == \
         "TRANSIENT_LOCAL"
-    assert replay_qos(info.topics["/joint_states"].offered_qos).durability.name == "VOLATILE"
+    assert replay_qos(info.topics[JOINT_STATES].offered_qos).durability.name == "VOLATILE"
 
 
 def test_messages_in_log_time_order_across_chunks_and_topic_selection(tmp_path):
@@ -225,8 +131,8 @@ def test_bag_is_a_rosbag2_mcap(sample_bag, written):
         assert {s.encoding for s in summary.schemas.values()} == {"ros2msg"}
         assert {c.message_encoding for c in summary.channels.values()} == {"cdr"}
         by_topic = {c.topic: c for c in summary.channels.values()}
-        assert "transient_local" in by_topic["/motion_manager/state"].metadata["offered_qos_profiles"]
-        schema = summary.schemas[by_topic["/friction_estimator/progress"].schema_id]
+        assert "transient_local" in by_topic[MOTION_STATE].metadata["offered_qos_profiles"]
+        schema = summary.schemas[by_topic[PROGRESS].schema_id]
         assert schema.name == "escher_interfaces/msg/FrictionEstimate"
         assert b"float64 mu_s" in schema.data and b"MSG: std_msgs/Header" in schema.data
         assert [m.name for m in reader.iter_metadata()] == ["rosbag2"]
@@ -235,21 +141,10 @@ def test_bag_is_a_rosbag2_mcap(sample_bag, written):
         assert sum(1 for _ in StreamReader(f, validate_crcs=True).records) > 7
     assert crc.check(mcap) == []
     with Reader(sample_bag) as r:  # rosbags' rosbag2 directory reader uses metadata.yaml
-        assert r.message_count == 7 and "/pelvis/odom" in r.topics
+        assert r.message_count == 7 and ODOM in r.topics
 
 
 # ---------------------------------------------------------------- errors
-
-def _damaged(src: Path, dst: Path, *, cut: int | None = None, flip: int | None = None) -> Path:
-    data = bytearray((src / f"{src.name}.mcap").read_bytes())
-    if cut is not None:
-        data = data[:cut]
-    if flip is not None:
-        for i in range(flip, flip + 8):
-            data[i] ^= 0xA5
-    dst.write_bytes(bytes(data))
-    return dst
-
 
 def test_truncated_bags_raise_bag_error_naming_file(tmp_path):
     path = big_bag(tmp_path / "big", n=3000)
@@ -356,76 +251,6 @@ def test_playback_window(sample_bag, written):
         playback_window(info, start_offset=1.0)
     with pytest.raises(ValueError, match="duration must be >= 0"):
         playback_window(info, duration=-1.0)
-
-
-# ---------------------------------------------------------------- the escher bag CLI
-
-def escher(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([*ESCHER, "bag", *args], capture_output=True, text=True, timeout=120)
-
-
-def test_cli_info(tmp_path):
-    path = big_bag(tmp_path / "big", n=2000)
-    out = escher("info", str(path))
-    assert out.returncode == 0, out.stderr
-    assert "/joint_states" in out.stdout and "2000" in out.stdout
-    assert "duration:  1.999 s" in out.stdout
-    js = escher("info", "--json", str(path))
-    data = json.loads(js.stdout)
-    assert data["topics"]["/left_ankle_ft/wrench"]["count"] == 2000
-    assert data["message_count"] == 6200
-
-
-def test_cli_damaged_bags_clear_error_no_traceback(tmp_path):
-    path = big_bag(tmp_path / "big", n=2000)
-    size = (path / "big.mcap").stat().st_size
-    cases = {
-        "truncated": _damaged(path, tmp_path / "truncated.mcap", cut=size * 2 // 3),
-        "corrupted": _damaged(path, tmp_path / "corrupted.mcap", flip=size // 3),
-    }
-    for problem, bad in cases.items():
-        for cmd in (["info"], ["info", "--no-verify"], ["plot", "-o", str(tmp_path / "p.png")]):
-            out = escher(*cmd[:1], *cmd[1:], str(bad))
-            assert out.returncode == 1, (cmd, out.stdout, out.stderr)
-            assert "Traceback" not in out.stderr + out.stdout
-            assert str(bad) in out.stderr and problem in out.stderr, out.stderr
-            assert out.stderr.count("\n") == 1  # one line
-    out = escher("info", str(tmp_path / "nothing_here"))
-    assert out.returncode == 1 and "does not exist" in out.stderr and "Traceback" not in out.stderr
-
-
-def test_cli_plot_writes_png(tmp_path):
-    path = big_bag(tmp_path / "big", n=2000)
-    png = tmp_path / "out.png"
-    out = escher("plot", str(path), "-o", str(png))
-    assert out.returncode == 0, out.stderr
-    data = png.read_bytes()
-    assert data[:8] == b"\x89PNG\r\n\x1a\n"
-    width, height = struct.unpack(">II", data[16:24])
-    assert width > 500 and height > 500  # three panels
-    assert "/friction_estimator/progress" in out.stdout
-    # nothing to plot -> clear error
-    with BagWriter(tmp_path / "only_note") as w:
-        w.add_topic("/note", "std_msgs/msg/String")
-    out = escher("plot", str(tmp_path / "only_note"), "-o", str(png))
-    assert out.returncode == 1 and "nothing to plot" in out.stderr
-
-
-def test_cli_estimate_reports_missing_offline_estimator_or_runs(tmp_path):
-    path = big_bag(tmp_path / "big", n=500)
-    out = escher("estimate", "--json", str(path))
-    assert "Traceback" not in out.stderr
-    try:
-        present = importlib.util.find_spec("escher_core.friction.offline") is not None
-    except ModuleNotFoundError:
-        present = False
-    if not present:
-        assert out.returncode == 3
-        assert "offline estimator is not available yet" in out.stderr
-    else:  # once escher_core.friction.offline exists it must give a JSON result (or BagError)
-        assert out.returncode in (0, 1), out.stderr
-        if out.returncode == 0:
-            assert isinstance(json.loads(out.stdout), dict)
 
 
 def test_types_unknown_here_are_read_from_the_bags_schema(tmp_path):

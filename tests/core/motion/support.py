@@ -1,9 +1,9 @@
-"""Shared helpers of the motion manager tests (no tests here)."""
+"""Shared helpers of the motion manager tests (no tests here). Hands are the contact names."""
 from __future__ import annotations
 
 import numpy as np
 
-from escher_core.motion import MotionConfig, MotionInputs, MotionManager
+from escher_core.motion import MotionCode, MotionConfig, MotionInputs, MotionManager
 
 # feet side by side: a 0.22 m x 0.32 m support rectangle, x in [-0.08, 0.14], y in [-0.16, 0.16]
 FEET = np.array([[0.14, 0.16], [-0.08, 0.16], [-0.08, 0.04], [0.14, 0.04],
@@ -14,8 +14,8 @@ DT = 0.001
 
 def inputs(dcm=(0.03, 0.0), speeds=(0.0, 0.0), quat=(0.0, 0.0, 0.0, 1.0), right_palm=RIGHT_PALM):
     return MotionInputs(dcm=dcm, support_points=FEET,
-                        hand_points={"left": (0.0, 0.3), "right": right_palm},
-                        hand_speeds={"left": speeds[0], "right": speeds[1]}, base_orientation=quat)
+                        hand_points={"left_hand": (0.0, 0.3), "right_hand": right_palm},
+                        hand_speeds={"left_hand": speeds[0], "right_hand": speeds[1]}, base_orientation=quat)
 
 
 class Clock:
@@ -38,14 +38,13 @@ class Clock:
         return outs
 
 
-def ok(result):
-    success, message = result
-    assert success, message
-    return message
+def ok(reply):
+    assert reply.success and reply.code == MotionCode.OK, reply
+    return reply.message
 
 
 def new_manager(**overrides):
-    mm = MotionManager(MotionConfig(**overrides))
+    mm = MotionManager(MotionConfig.load(**overrides))
     return mm, Clock(mm)
 
 
@@ -75,7 +74,7 @@ def drive(target: str, **overrides):
     clock.run(0.05)
     for step in PATHS[target]:
         if step == "<contact>":
-            ok(mm.set_contact("right", True, 15.0))
+            ok(mm.set_contact("right_hand", True, 15.0))
         elif step == "<fall>":
             trigger_fall(clock)
         else:

@@ -1,0 +1,147 @@
+"""The life of an estimation request (escher_core.friction.lifecycle), without ROS: what is
+refused at acceptance, the scheduled start and its contact check, an abort when the contact goes,
+and the recorded run of the shipped sample carried to its end with the offline estimate."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from escher_core import paths, topics
+from escher_core.bag import BagReader
+from escher_core.friction.config import EstimatorConfig
+from escher_core.friction.lifecycle import ContactState, EstimationLifecycle, Phase, RunCode
+from escher_core.friction.offline import estimate_from_bag, recorded_run
+from escher_core.friction.ticks import SensorTick, TickAssembler
+from escher_core.model import names
+from escher_core.model.robot_model import RobotModel
+
+MODEL = RobotModel()
+CONFIG = EstimatorConfig.load()
+IN_CONTACT = ContactState("multi_contact", ("right_hand",))
+SAMPLE = paths.repo_root() / "bags" / "escher_k2_estimate.mcap"
+
+
+def request(**fields):
+    base = dict(hand="right_hand", normal_force=15.0, step=0.5)
+    base.update(fields)
+    return CONFIG.request(**base)
+
+
+def still(t0: float, n: int):
+    """n sensor ticks of a robot standing still (s of sim time from t0, 1 ms apart)."""
+    q, v = MODEL.neutral_q(), np.zeros(MODEL.nv)
+    for i in range(n):
+        t = round(t0 + i * 0.001, 9)
+        yield SensorTick(t=t, stamp_ns=int(round(t * 1e9)), q=q, v=v,
+                         ft={f: (np.array([0.0, 0.0, 370.0]), np.zeros(3)) for f in names.FEET},
+                         specific_force=np.array([0.0, 0.0, 9.81]), gyro=np.zeros(3),
+                         imu_orientation=np.array([0.0, 0.0, 0.0, 1.0]))
+
+
+def lifecycle(contact: ContactState | None = IN_CONTACT) -> EstimationLifecycle:
+    life = EstimationLifecycle(MODEL)
+    if contact is not None:
+        life.on_contact_state(contact)
+    return life
+
+
+@pytest.mark.parametrize("contact,fields,code,says", [
+    (IN_CONTACT, {"hand": "right"}, RunCode.INVALID_REQUEST, "accepted: left_hand, right_hand"),
+    (IN_CONTACT, {"step": -1.0}, RunCode.INVALID_REQUEST, "step"),
+    (None, {}, RunCode.NOT_IN_CONTACT, "no motion state yet"),
+    (ContactState("stand_manipulate", ()), {}, RunCode.NOT_IN_CONTACT, "'stand_manipulate'"),
+    (ContactState("multi_contact", ("left_hand",)), {}, RunCode.NOT_IN_CONTACT, "right_hand is not in contact"),
+    (IN_CONTACT, {"start_time": 1.0}, RunCode.START_TIME_PAST, "in the past"),
+])
+def test_a_refused_request_says_why_and_changes_nothing(contact, fields, code, says):
+    life = lifecycle(contact)
+    outcome = life.accept(request(**fields), CONFIG.observer(), newest_tick_time=2.0)
+    assert (outcome.code, life.phase, life.busy) == (code, Phase.IDLE, False)
+    assert says in outcome.message
+
+
+def test_one_request_at_a_time_until_released():
+    life = lifecycle()
+    assert life.accept(request(), CONFIG.observer(), math.nan).ok and life.phase == Phase.PENDING
+    assert life.accept(request(), CONFIG.observer(), math.nan).code == RunCode.BUSY
+    life.abort(RunCode.NO_SENSOR_DATA, "no sensor data")
+    assert life.phase == Phase.ABORTED and life.busy          # answered yet? not until released
+    assert life.accept(request(), CONFIG.observer(), math.nan).code == RunCode.BUSY
+    life.release()
+    assert life.accept(request(), CONFIG.observer(), math.nan).ok
+
+
+def test_a_scheduled_start_waits_for_its_tick_and_checks_the_contact_there():
+    life = lifecycle(contact=None)                       # no contact: a scheduled start is still accepted
+    assert life.accept(request(start_time=0.05), CONFIG.observer(), newest_tick_time=0.0).ok
+    ticks = list(still(0.0, 100))
+    assert all(life.on_tick(t) is None for t in ticks[:50]) and life.phase == Phase.PENDING
+    assert life.on_tick(ticks[50]) is None                # t = 0.05 s: not in contact there
+    assert life.phase == Phase.ABORTED and not life.started
+    outcome = life.outcome()
+    assert outcome.code == RunCode.NOT_IN_CONTACT and "at the start tick (t = 0.050 s)" in outcome.message
+
+
+def test_a_scheduled_start_in_contact_starts_on_that_tick():
+    life = lifecycle()
+    assert life.accept(request(start_time=0.02), CONFIG.observer(), newest_tick_time=0.0).ok
+    steps = [life.on_tick(t) for t in still(0.0, 40)]
+    assert steps[:20] == [None] * 20 and steps[20].started and not any(s.started for s in steps[21:])
+    assert life.run.t0 == pytest.approx(0.02) and life.ticks == 20
+    assert all(s.send_setpoint and not s.ended for s in steps[20:])
+    assert steps[-1].output.progress.phase == "calibrating"   # F_T,d = 0 for the calibration second
+    assert steps[-1].output.setpoint.tolist() == [0.0, 0.0, 15.0]
+
+
+def test_losing_the_contact_aborts_on_the_next_tick_and_releases_the_hand():
+    life = lifecycle()
+    assert life.accept(request(), CONFIG.observer(), math.nan).ok
+    ticks = still(0.0, 30)
+    for _ in range(10):
+        life.on_tick(next(ticks))
+    life.on_contact_state(ContactState("stand_manipulate", (), "slip safeguard"))
+    assert life.phase == Phase.RUNNING                    # the run ends on its next tick
+    step = life.on_tick(next(ticks))
+    assert step.ended and step.aborted and not step.send_setpoint
+    assert life.on_tick(next(ticks)) is None and life.phase == Phase.ABORTED
+    outcome = life.outcome()
+    assert outcome.code == RunCode.CONTACT_LOST and "'stand_manipulate' (slip safeguard)" in outcome.message
+
+
+def test_an_abort_when_nothing_runs_changes_nothing():
+    life = lifecycle()
+    assert life.abort(RunCode.INTAKE_FAILED, "intake") is False and life.phase == Phase.IDLE
+    assert life.accept(request(), CONFIG.observer(), math.nan).ok   # a new request starts clean
+    assert life.abort_code == RunCode.OK
+
+
+def test_the_recorded_run_goes_to_done_with_the_offline_estimate():
+    """The sample's sensor ticks and motion states, in their recorded order, through the lifecycle
+    as the node feeds it: scheduled on the recorded start tick, it ends done with the offline mu_s."""
+    with BagReader(SAMPLE) as reader:
+        offline = estimate_from_bag(reader.messages_present)
+        recorded = recorded_run(reader.messages_present(tuple(topics.absolute(t) for t in
+                                                                (topics.ESTIMATE_PROGRESS, topics.ESTIMATE_RESULT))))
+        life, assembler = EstimationLifecycle(MODEL), TickAssembler(MODEL.joint_names)
+        state_topic = topics.absolute(topics.MOTION_STATE)
+        req = request(normal_force=recorded.request.normal_force, step=recorded.request.step,
+                      step_period=recorded.request.step_period, hold_time=recorded.request.hold_time,
+                      max_tangential_force=recorded.request.max_tangential_force,
+                      direction=recorded.request.direction, start_time=recorded.start_time)
+        assert life.accept(req, recorded.observer, math.nan).ok
+        ended = None
+        for topic, _, msg in reader.messages([*assembler.topics, state_topic]):
+            if topic == state_topic:
+                life.on_contact_state(ContactState(msg.behavior, tuple(msg.contacts), msg.message))
+                continue
+            for tick in assembler.add(topic, msg):
+                step = life.on_tick(tick)
+                ended = step if step is not None and step.ended else ended
+            if ended:
+                break
+    assert ended is not None and not ended.aborted and life.phase == Phase.DONE
+    assert life.outcome().code == RunCode.OK
+    assert life.last_output.result.mu_s == offline["mu_s"]      # the same ticks, the same code
+    assert life.last_output.progress.phase == "done" and life.last_output.setpoint[1] == 0.0
