@@ -89,9 +89,9 @@ class Harness:
     def stream(self, sim_seconds: float, dt=0.005, elbow_rate=0.0, tilt=0.0, until=None):
         """Publish a standing robot's sensors for sim_seconds of sim time (stamps advance by dt)."""
         from builtin_interfaces.msg import Time
-        names = self.model.joint_names
-        vel = np.zeros(len(names))
-        vel[names.index("r_elbow_pitch")] = elbow_rate
+        joint_names = self.model.joint_names
+        vel = np.zeros(len(joint_names))
+        vel[joint_names.index("r_elbow_pitch")] = elbow_rate
         for _ in range(int(round(sim_seconds / dt))):
             self.t = round(self.t + dt, 9)
             ns = int(round(self.t * 1e9))
@@ -105,10 +105,10 @@ class Harness:
             self.pub_odom.publish(od)
             js = self.types["JointState"]()
             js.header.stamp = stamp
-            js.name = list(names)
+            js.name = list(joint_names)
             js.position = [float(v) for v in self.q[7:]]
             js.velocity = [float(v) for v in vel]
-            js.effort = [0.0] * len(names)
+            js.effort = [0.0] * len(joint_names)
             self.pub_js.publish(js)
             self.ex.spin_once(timeout_sec=0.002)
             if until is not None and until():
