@@ -6,9 +6,8 @@ slides on purpose), drives the hand wrench setpoint ~/hand_wrench by Algorithm 1
 force it infers from the ankle sensors and the CoG acceleration (escher_core.friction), publishes
 ~/progress, brings F_T back to 0, writes mu_s into the controller's `friction.<hand>` parameter
 and publishes the result latched on ~/result. The request's life (pending, scheduled start,
-running, done, aborted with a code) is escher_core.friction.lifecycle; this node keeps the
-threads, the services and the messages. Names: escher_core.topics (relative); parameters:
-config/friction_estimator.yaml.
+running, done, aborted with a code) is escher_core.friction.lifecycle; this node keeps threads,
+services and messages. Names: escher_core.topics; parameters: config/friction_estimator.yaml.
 
 It subscribes to sensor topics only, never to the simulator's truth topics (a test checks).
 """

@@ -7,7 +7,31 @@ following it down, so the contact is dropped only once it carries no force.
 """
 from __future__ import annotations
 
+import math
+
+import numpy as np
+
+from escher_core.model import names
+
 LOADING, LOADED, DELOADING, RELEASED = "loading", "loaded", "deloading", "released"
+
+
+def contact_request_problem(hand, in_contact, normal_force, default_force: float) -> str:
+    """'' when a set_contact request is well formed (a hand contact name, a bool, a finite
+    normal_force >= 0 N, 0 selecting `default_force`), else what is wrong and what is accepted."""
+    try:
+        names.check_hand(hand)
+    except ValueError as err:
+        return str(err)
+    if not isinstance(in_contact, (bool, np.bool_)):
+        return f"in_contact must be true or false, got {in_contact!r}"
+    if isinstance(normal_force, bool) or not isinstance(normal_force, (int, float, np.floating, np.integer)):
+        return f"normal_force must be a number of N, got {normal_force!r}"
+    if not math.isfinite(float(normal_force)):
+        return f"normal_force must be finite, got {normal_force!r}"
+    if normal_force < 0.0:
+        return f"normal_force must be >= 0 N (0 selects the default {default_force:.1f} N), got {float(normal_force)} N"
+    return ""
 
 
 class HandLoad:

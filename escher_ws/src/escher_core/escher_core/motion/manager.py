@@ -23,7 +23,7 @@ from escher_core.motion.behavior import (DELOAD, DETECTION, HAND_CONTACT, NOT_SU
 from escher_core.motion.codes import MotionCode, MotionEvent, Reply
 from escher_core.motion.config import MotionConfig
 from escher_core.motion.estimate import StateEstimate
-from escher_core.motion.loading import DELOADING, RELEASED, HandLoad
+from escher_core.motion.loading import DELOADING, RELEASED, HandLoad, contact_request_problem
 from escher_core.motion.machines import AttentionMachine, LocomotionMachine, ManipulationMachine
 from escher_core.motion.safeguard import SlipSafeguard
 from escher_core.motion.signals import HandSetpoint, MotionInputs, MotionOutput
@@ -63,16 +63,13 @@ class MotionManager:
         return self._loads.get(names.check_hand(hand))
 
     def dcm_distance(self) -> float | None:
-        """Signed distance (m, > 0 inside) of the last DCM to the support polygon of the feet and
-        the palms in contact."""
+        """Signed distance (m, > 0 inside) of the DCM to the support polygon of feet and palms in contact."""
         return self.estimate.dcm_distance(list(self._loads))
 
     def _stable(self, need_stand_time: bool) -> tuple[MotionCode, str]:
         """The stable-stand condition of 3.2.1 on the last state estimate."""
-        c = self.config
-        stood = None
-        if need_stand_time:
-            stood = self._t - (self._behavior.entered_at if self._behavior.entered_at is not None else self._t)
+        c, entered = self.config, self._behavior.entered_at
+        stood = self._t - (entered if entered is not None else self._t) if need_stand_time else None
         return self.estimate.stable(self._t, list(self._loads), c.stable_dcm_margin, c.stable_tilt_limit,
                                     stood, c.min_stand_time)
 
@@ -138,23 +135,11 @@ class MotionManager:
 
     def set_contact(self, hand, in_contact, normal_force=0.0) -> Reply:
         """set_contact: signal (or release) a hand contact; refusals change nothing."""
-        c = self.config
-        try:
-            hand = names.check_hand(hand)
-        except ValueError as err:
-            return Reply.refused(MotionCode.INVALID_REQUEST, str(err))
-        if not isinstance(in_contact, (bool, np.bool_)):
-            return Reply.refused(MotionCode.INVALID_REQUEST, f"in_contact must be true or false, got {in_contact!r}")
-        if isinstance(normal_force, bool) or not isinstance(normal_force, (int, float, np.floating, np.integer)):
-            return Reply.refused(MotionCode.INVALID_REQUEST, f"normal_force must be a number of N, got {normal_force!r}")
-        f = float(normal_force)
-        if not math.isfinite(f):
-            return Reply.refused(MotionCode.INVALID_REQUEST, f"normal_force must be finite, got {normal_force!r}")
-        if f < 0.0:
-            return Reply.refused(MotionCode.INVALID_REQUEST, (
-                f"normal_force must be >= 0 N (0 selects the default {c.default_normal_force:.1f} N), got {f} N"))
+        problem = contact_request_problem(hand, in_contact, normal_force, self.config.default_normal_force)
+        if problem:
+            return Reply.refused(MotionCode.INVALID_REQUEST, problem)
         if in_contact:
-            return self._load(hand, c.default_normal_force if f == 0.0 else f)
+            return self._load(hand, float(normal_force) or self.config.default_normal_force)
         return self._release(hand)
 
     def _load(self, hand: str, target: float) -> Reply:
