@@ -35,12 +35,15 @@ import scipy.sparse as sp
 from scipy.optimize import linprog
 
 from escher_core import paths
+from escher_core.model import names
 from escher_core.sim.posture import HAND_ON_BOX, NOMINAL_STANCE, _arm
 
 MODEL = pin.buildModelFromUrdf(str(paths.robot_description("escher.urdf")), pin.JointModelFreeFlyer())
 DATA = MODEL.createData()
 JOINTS = [MODEL.names[i] for i in range(2, MODEL.njoints)]          # Pinocchio order
-FID = {n: MODEL.getFrameId(n) for n in ("l_sole", "r_sole", "r_palm", "pelvis")}
+L_SOLE, R_SOLE = names.CONTACT_FRAMES["left_foot"], names.CONTACT_FRAMES["right_foot"]
+PALM, PELVIS = names.CONTACT_FRAMES["right_hand"], names.BASE_FRAME
+FID = {n: MODEL.getFrameId(n) for n in (L_SOLE, R_SOLE, PALM, PELVIS)}
 TAU_MAX = MODEL.effortLimit[6:]
 LO, HI = MODEL.lowerPositionLimit[7:], MODEL.upperPositionLimit[7:]
 WEIGHT = pin.computeTotalMass(MODEL) * 9.81                         # N
@@ -65,7 +68,7 @@ def place(q: np.ndarray) -> np.ndarray:
     """Lower the robot so that the lowest sole is on z = 0 (what EscherWorld.reset does)."""
     pin.framesForwardKinematics(MODEL, DATA, q)
     q = q.copy()
-    q[2] -= min(DATA.oMf[FID[s]].translation[2] for s in ("l_sole", "r_sole"))
+    q[2] -= min(DATA.oMf[FID[s]].translation[2] for s in (L_SOLE, R_SOLE))
     return q
 
 
@@ -75,8 +78,8 @@ def posture_of(q: np.ndarray) -> dict:
 
 Q_NOMINAL = place(q_of(NOMINAL_STANCE, (0.0, 0.0, 1.0)))
 pin.framesForwardKinematics(MODEL, DATA, Q_NOMINAL)
-SOLES = {s: DATA.oMf[FID[s]].copy() for s in ("l_sole", "r_sole")}
-TOE_X = SOLES["l_sole"].translation[0] + SOLE_HALF[0]                # m, front edge of the soles
+SOLES = {s: DATA.oMf[FID[s]].copy() for s in (L_SOLE, R_SOLE)}
+TOE_X = SOLES[L_SOLE].translation[0] + SOLE_HALF[0]                # m, front edge of the soles
 
 
 def joint_weights(held: float = 100.0, free: float = 1e-3) -> np.ndarray:
@@ -101,14 +104,14 @@ def ik(ref: dict, palm=None, com=(None, None, None), weights=None, q_init=None, 
         c = pin.centerOfMass(MODEL, DATA, q)
         Jc = pin.jacobianCenterOfMass(MODEL, DATA, q)
         rows, errs = [], []
-        for s in ("l_sole", "r_sole"):
+        for s in (L_SOLE, R_SOLE):
             rows.append(pin.getFrameJacobian(MODEL, DATA, FID[s], pin.LOCAL))
             errs.append(pin.log6(DATA.oMf[FID[s]].actInv(SOLES[s])).vector)
         if palm is not None:
-            rows.append(pin.getFrameJacobian(MODEL, DATA, FID["r_palm"], pin.LOCAL))
-            errs.append(pin.log6(DATA.oMf[FID["r_palm"]].actInv(pin.SE3(np.eye(3), np.asarray(palm)))).vector)
-        rows.append(pin.getFrameJacobian(MODEL, DATA, FID["pelvis"], pin.LOCAL)[3:])
-        errs.append(pin.log3(DATA.oMf[FID["pelvis"]].rotation.T))
+            rows.append(pin.getFrameJacobian(MODEL, DATA, FID[PALM], pin.LOCAL))
+            errs.append(pin.log6(DATA.oMf[FID[PALM]].actInv(pin.SE3(np.eye(3), np.asarray(palm)))).vector)
+        rows.append(pin.getFrameJacobian(MODEL, DATA, FID[PELVIS], pin.LOCAL)[3:])
+        errs.append(pin.log3(DATA.oMf[FID[PELVIS]].rotation.T))
         for k in range(3):
             if com[k] is not None:
                 rows.append(Jc[k:k + 1])
@@ -130,8 +133,8 @@ def _contact_columns(q, mu_hand):
     pin.computeJointJacobians(MODEL, DATA, q)
     pin.updateFramePlacements(MODEL, DATA)
     out = []
-    for s, half, mu in (("l_sole", SOLE_HALF, MU_FOOT), ("r_sole", SOLE_HALF, MU_FOOT),
-                        ("r_palm", PAD_HALF, mu_hand)):
+    for s, half, mu in ((L_SOLE, SOLE_HALF, MU_FOOT), (R_SOLE, SOLE_HALF, MU_FOOT),
+                        (PALM, PAD_HALF, mu_hand)):
         M = DATA.oMf[FID[s]]
         Jf = pin.getFrameJacobian(MODEL, DATA, FID[s], pin.LOCAL_WORLD_ALIGNED)
         for p in _corners(half):
@@ -154,7 +157,7 @@ def best_statics(q, mu_hand=MU_HAND, fmax_hand=np.inf):
                 row = np.zeros(nf + 1)
                 row[3 * k + ax], row[3 * k + 2] = sgn, -mu / np.sqrt(2.0)
                 A_ub.append(row[None]); b_ub.append([0.0])
-        if s == "r_palm":
+        if s == PALM:
             hand[3 * k + 2] = 1.0
     A_ub.append(hand[None]); b_ub.append([fmax_hand if np.isfinite(fmax_hand) else 1e6])
     c = np.zeros(nf + 1); c[-1] = 1.0
@@ -176,7 +179,7 @@ def controller_statics(q, mu_hand=MU_HAND, fmax_hand=150.0):
         t = mu / np.sqrt(2.0)
         for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1)):
             b = R @ (np.array([sx * t, sy * t, 1.0]) / np.sqrt(1.0 + mu * mu))
-            cols.append(Jp.T @ b); is_hand.append(s == "r_palm"); basis.append(b)
+            cols.append(Jp.T @ b); is_hand.append(s == PALM); basis.append(b)
     JB = np.array(cols).T
     n = JB.shape[1]
     hand = np.array(is_hand, float)

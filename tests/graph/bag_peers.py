@@ -11,7 +11,8 @@ import json
 import sys
 import time
 
-from escher_core import topics
+from escher_core import messages, topics
+from escher_ros.conversions import time_from_ns
 
 
 def _publish(n: int, rate: float, depth: int = 10, sim_clock: bool = False) -> None:
@@ -52,7 +53,7 @@ def _publish(n: int, rate: float, depth: int = 10, sim_clock: bool = False) -> N
         msg = JointState(name=names, position=[float(i)] + zeros[1:], velocity=zeros, effort=zeros)
         if clock_pub is not None:
             sim_ns = 1_000_000_000_000 + round(i * 1e9 / rate)
-            msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(sim_ns, 1_000_000_000)
+            msg.header.stamp = time_from_ns(sim_ns)
             clock_pub.publish(Clock(clock=msg.header.stamp))
         else:
             msg.header.stamp = node.get_clock().now().to_msg()
@@ -82,7 +83,7 @@ def _listen(expected: int) -> None:
                              lambda m: indices.append(int(m.position[0])),
                              QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE))
     node.create_subscription(Clock, topics.CLOCK,
-                             lambda m: clocks.append(m.clock.sec * 1_000_000_000 + m.clock.nanosec),
+                             lambda m: clocks.append(messages.time_nanoseconds(m.clock)),
                              QoSProfile(depth=10000, reliability=ReliabilityPolicy.BEST_EFFORT))
 
     def spin_until(cond, timeout):

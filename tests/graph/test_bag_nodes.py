@@ -20,7 +20,7 @@ from pathlib import Path
 
 import pytest
 
-from escher_core import topics
+from escher_core import messages, topics
 from tests.graph.support import ROOT, domain, ros_env
 
 pytestmark = pytest.mark.dds
@@ -113,7 +113,7 @@ def test_recorder_loses_nothing_at_1khz_and_closes_on_signal(tmp_path, sig, subj
     assert all(len(m.name) == 38 and m.name[37] == "j37" for _, m in joint[:: max(1, n // 50)])
     log_times = [t for t, _ in joint]
     assert log_times == sorted(log_times)
-    stamps = [m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec for _, m in joint]
+    stamps = [messages.stamp_nanoseconds(m) for _, m in joint]
     if log_time == "header":  # log time = header.stamp exactly
         assert log_times == stamps
     else:  # the recorder's ROS clock at receipt (wall time here: no /clock), after the stamp
@@ -148,7 +148,7 @@ def test_recorder_log_time_is_sim_time_with_use_sim_time(tmp_path):
                 p.wait()
     info, msgs = read_bag(bag)
     assert info.topics[JOINT_STATES].count == n
-    stamps = [m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec for _, _, m in msgs]
+    stamps = [messages.stamp_nanoseconds(m) for _, _, m in msgs]
     lags = sorted(t - s for (_, t, _), s in zip(msgs, stamps))
     median = lags[len(lags) // 2]
     print(f"sim-time log lag: min {lags[0] / 1e6:.3f} ms, median {median / 1e6:.3f} ms, "

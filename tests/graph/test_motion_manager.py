@@ -21,6 +21,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from escher_core import messages, topics
 from escher_core.model import RobotModel, names
 from escher_interfaces.msg import MotionState as M
+from escher_ros.conversions import fill_vector, time_from_seconds
 from tests.graph.support import domain, ros_env
 
 pytestmark = pytest.mark.dds
@@ -88,18 +89,16 @@ class Harness:
 
     def stream(self, sim_seconds: float, dt=0.005, elbow_rate=0.0, tilt=0.0, until=None):
         """Publish a standing robot's sensors for sim_seconds of sim time (stamps advance by dt)."""
-        from builtin_interfaces.msg import Time
         joint_names = self.model.joint_names
         vel = np.zeros(len(joint_names))
         vel[joint_names.index("r_elbow_pitch")] = elbow_rate
         for _ in range(int(round(sim_seconds / dt))):
             self.t = round(self.t + dt, 9)
-            ns = int(round(self.t * 1e9))
-            stamp = Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+            stamp = time_from_seconds(self.t)
             self.pub_clock.publish(self.types["Clock"](clock=stamp))
             od = self.types["Odometry"]()
             od.header.stamp, od.header.frame_id, od.child_frame_id = stamp, names.WORLD_FRAME, names.BASE_FRAME
-            od.pose.pose.position.x, od.pose.pose.position.y, od.pose.pose.position.z = (float(v) for v in self.q[:3])
+            fill_vector(od.pose.pose.position, self.q[:3])
             od.pose.pose.orientation.y = math.sin(tilt / 2)
             od.pose.pose.orientation.w = math.cos(tilt / 2)
             self.pub_odom.publish(od)

@@ -13,6 +13,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from escher_core import messages, topics
+from escher_core.model import names
 from escher_core.motion.codes import RETRY_LATER
 from escher_core.sim.posture import HAND_TO_BOX_PATH, POSTURES
 from escher_ros.session import Session, SessionError
@@ -34,8 +35,8 @@ class GraphClient(Session):
         self.node.create_subscription(MotionState, topics.MOTION_STATE, self._on_state, LATCHED)
         self.node.create_subscription(FrictionEstimate, topics.ESTIMATE_PROGRESS, self.progress.append, 100)
         self.node.create_subscription(Clock, topics.CLOCK, self._on_clock, 1)
-        self.true_hand: list[tuple[float, float, float, float]] = []   # plots only: (t, fx, fy, fz)
-        self.node.create_subscription(WrenchStamped, topics.ground_truth_hand("right_hand", "wrench"),
+        self.true_hand: list[tuple[float, float, float, float]] = []   # the right palm, plots only: (t, fx, fy, fz)
+        self.node.create_subscription(WrenchStamped, topics.ground_truth_hand(names.hand("right"), "wrench"),
                                       self._on_truth, 100)
         self.posture_pub = self.node.create_publisher(JointState, topics.POSTURE_TARGET, 10)
 
