@@ -2,7 +2,7 @@
 on configurations built here (seeded), not the thesis's."""
 import numpy as np
 import pytest
-from support_bruteforce import feasible_at, support_points
+from tests.core.support.support_bruteforce import feasible_at, support_points
 
 from escher_core.support import SupportContact, support_region
 from escher_core.support.polygon import convex_hull, polygon_area
