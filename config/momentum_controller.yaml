@@ -5,7 +5,7 @@ momentum_controller:
     control_rate: 1000.0          # Hz, one QP per joint-state message
     settle_time: 1.0              # s of joint hold (sim time) before the controller takes over (no motion manager)
     settle_wall_time: 5.0         # s of wall time after start at least (lets a latched contact set arrive first)
-    posture: nominal_stance       # posture-task reference (escher_core.sim.posture)
+    posture: nominal_stance       # posture-task reference (escher_core.model.postures)
     friction:                     # mu per contact (inner pyramid)
       left_foot: 0.8
       right_foot: 0.8

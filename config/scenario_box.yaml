@@ -2,7 +2,7 @@
 #
 # Geometry (world frame: x forward from the robot, y left, z up; ground plane z = 0):
 # - Robot: pelvis origin at (0, 0) on the ground plane, yaw 0, standing in NOMINAL_STANCE
-#   (escher_core/sim/posture.py); the pelvis origin is then 0.984 m up, the right shoulder-pitch
+#   (escher_core/model/postures.py); the pelvis origin is then 0.984 m up, the right shoulder-pitch
 #   axis at (0, -0.24, 1.46) m (the arm hangs at y = -0.30), the toes at x = 0.14 m.
 # - Box: 0.6 m deep (x), 0.8 m wide (y), 1.2 m tall, centre (0.60, -0.30, 0.60): the near face is
 #   at x = 0.30 m (0.16 m in front of the toes), the top at z = 1.20 m, centred on the right arm.

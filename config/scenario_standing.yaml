@@ -1,5 +1,5 @@
 # The humanoid alone on flat ground, no box: for sensor checks and the physics benchmark.
-# Robot pelvis origin at (0, 0), yaw 0, NOMINAL_STANCE (escher_core/sim/posture.py).
+# Robot pelvis origin at (0, 0), yaw 0, NOMINAL_STANCE (escher_core/model/postures.py).
 name: standing
 robot:
   base_xy: [0.0, 0.0]

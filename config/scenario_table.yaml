@@ -3,7 +3,7 @@
 #
 # Geometry (world frame: x forward from the robot, y left, z up; ground plane z = 0):
 # - Robot: soles at the NOMINAL_STANCE place of scenario_box (sole centres at x = 0.03 m,
-#   y = +-0.10 m; toes at x = 0.14 m), crouched in HAND_ON_TABLE (escher_core/sim/posture.py):
+#   y = +-0.10 m; toes at x = 0.14 m), crouched in HAND_ON_TABLE (escher_core/model/postures.py):
 #   the pelvis origin is then at (-0.0872, -0.0335) m (base_xy below), 0.73 m up, yaw 0; the CoM
 #   at (0.042, 0.0, 0.76) m.
 # - Table: 0.6 m deep (x), 0.5 m wide (y), 0.72 m tall (desk height), centre (0.84, -0.11, 0.36):

@@ -5,7 +5,7 @@ import pytest
 
 from escher_core.contact import pyramid as pyr
 from escher_core.control import ControllerConfig, MomentumController
-from escher_core.sim.posture import HAND_ON_BOX
+from escher_core.model.postures import HAND_ON_BOX
 from escher_core.sim.world import EscherWorld
 
 

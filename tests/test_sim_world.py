@@ -5,7 +5,7 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from escher_core.sim.posture import HAND_ON_BOX
+from escher_core.model.postures import HAND_ON_BOX
 from escher_core.sim.scenario import load_scenario
 from escher_core.sim.sensors import quat_to_matrix
 from escher_core.sim.world import EscherWorld

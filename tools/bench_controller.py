@@ -21,7 +21,7 @@ import numpy as np
 
 from escher_core.control import MomentumController
 from escher_core.control.sim_loop import ClosedLoop
-from escher_core.sim.posture import HAND_ON_BOX
+from escher_core.model.postures import HAND_ON_BOX
 from escher_core.sim.world import EscherWorld
 
 

@@ -1,7 +1,7 @@
 """Static feasibility of the thesis 4.4 CoM shift (0.3 m forward with the right palm on a support).
 
     .venv/bin/python tools/com_shift_feasibility.py            # both scenes, the numbers of the report
-    .venv/bin/python tools/com_shift_feasibility.py --posture  # also print HAND_ON_TABLE for posture.py
+    .venv/bin/python tools/com_shift_feasibility.py --posture  # also print HAND_ON_TABLE for model/postures.py
 
 Pinocchio only (no simulation).  For a posture the static equilibrium is
 
@@ -35,7 +35,7 @@ import scipy.sparse as sp
 from scipy.optimize import linprog
 
 from escher_core import paths
-from escher_core.sim.posture import HAND_ON_BOX, NOMINAL_STANCE, _arm
+from escher_core.model.postures import HAND_ON_BOX, NOMINAL_STANCE, arm_posture
 
 MODEL = pin.buildModelFromUrdf(str(paths.robot_description("escher.urdf")), pin.JointModelFreeFlyer())
 DATA = MODEL.createData()
@@ -212,7 +212,7 @@ TABLE_START_COM = (0.042, 0.0, 0.76)  # m, CoM of HAND_ON_TABLE (0.03 m ahead of
 # ~7 mm low); the rise keeps the shoulder-palm distance, so the arm ends nearly straight
 COM_SHIFT = (0.30, 0.0, 0.13)
 TABLE_HAND_MAX_FORCE = 320.0          # N, the test's limits.hand_max_force (see its comment)
-START_REF = {**NOMINAL_STANCE, **_arm("r", -1.39, 0.05, -0.35, -0.54),
+START_REF = {**NOMINAL_STANCE, **arm_posture("right", -1.39, 0.05, -0.35, -0.54),
              "r_wrist_yaw": -0.34, "torso_pitch": 0.70, "torso_yaw": 0.30}
 
 

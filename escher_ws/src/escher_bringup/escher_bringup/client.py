@@ -14,7 +14,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
-from escher_core.sim.posture import HAND_TO_BOX_PATH, POSTURES
+from escher_core.model.postures import HAND_TO_BOX_PATH, POSTURES
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
@@ -135,7 +135,7 @@ class GraphClient:
             self.spin_until(lambda: False, 0.05)
 
     def hand_to_box(self, segment_time: float = 2.0) -> None:
-        """The right palm onto the box top along the waypoints of escher_core.sim.posture."""
+        """The right palm onto the box top along the waypoints of escher_core.model.postures."""
         for start, goal in zip(HAND_TO_BOX_PATH, HAND_TO_BOX_PATH[1:]):
             self.move_posture(POSTURES[start], POSTURES[goal], segment_time)
 

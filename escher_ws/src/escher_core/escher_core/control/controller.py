@@ -67,7 +67,7 @@ class MomentumController:
                 raise ValueError(f"robot model lacks contact {c!r}")
         self.friction = {c: float(getattr(self.config.friction, c)) for c in CONTACTS}
         self.contact_weights = {"left_foot": 1.0, "right_foot": 1.0, "left_hand": 0.0, "right_hand": 0.0}
-        from escher_core.sim.posture import posture_vector  # postures live with the sim
+        from escher_core.model.postures import posture_vector
         self._posture_vector = posture_vector
         self.q_posture = posture_vector(self.config.posture, m.joint_names)
         self.active = False

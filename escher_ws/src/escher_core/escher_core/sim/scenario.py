@@ -5,7 +5,7 @@ Layout (all SI units; see config/scenario_box.yaml for a commented example)::
     robot:
       base_xy: [x, y]            # m, pelvis position on the ground plane (height from the posture)
       base_yaw: 0.0              # rad
-      initial_posture: nominal_stance   # a name in escher_core.sim.posture.POSTURES
+      initial_posture: nominal_stance   # a name in escher_core.model.postures.POSTURES
       hold_posture: nominal_stance      # joint-hold (stand-prep) target
       foot_ground_mu: 1.0        # foot sole / ground friction coefficient
     box:                         # optional; omit or null for no box
@@ -35,7 +35,7 @@ from pathlib import Path
 import yaml
 
 from escher_core import paths
-from escher_core.sim.posture import POSTURES
+from escher_core.model.postures import POSTURES
 
 
 @dataclass(frozen=True)

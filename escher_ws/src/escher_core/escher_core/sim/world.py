@@ -22,7 +22,7 @@ import numpy as np
 import pybullet as p
 
 from escher_core import paths
-from escher_core.sim import posture as postures
+from escher_core.model import postures
 from escher_core.sim.scenario import Scenario, load_scenario
 from escher_core.sim.sensors import AnkleForceTorque, ImuReading, PelvisImu, cross, quat_to_matrix
 

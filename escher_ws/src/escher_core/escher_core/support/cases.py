@@ -33,7 +33,7 @@ def escher_geometry() -> dict:
     """ESCHER's sole and palm half extents (m), sole spacing in NOMINAL_STANCE, mass (kg), feet mu."""
     from escher_core.control.config import ControllerConfig
     from escher_core.model import RobotModel
-    from escher_core.sim.posture import NOMINAL_STANCE, posture_vector
+    from escher_core.model.postures import NOMINAL_STANCE, posture_vector
 
     model = RobotModel()
     q = model.neutral_q()

@@ -10,7 +10,7 @@ import pybullet as p
 import pytest
 
 from escher_core import paths
-from escher_core.sim.posture import HAND_ON_BOX, NOMINAL_STANCE
+from escher_core.model.postures import HAND_ON_BOX, NOMINAL_STANCE
 
 URDF = paths.robot_description("escher.urdf")
 TOTAL_MASS = 77.0

@@ -4,7 +4,7 @@ import pinocchio as pin
 import pytest
 
 from escher_core.model import RobotModel
-from escher_core.sim.posture import NOMINAL_STANCE, posture_vector
+from escher_core.model.postures import NOMINAL_STANCE, posture_vector
 from escher_core.sim.world import EscherWorld
 
 
