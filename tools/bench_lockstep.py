@@ -46,7 +46,7 @@ def main() -> int:
     domain = 97
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     world = EscherWorld("standing")          # only for the PD gains and the stand-prep target
-    kp, kd, target = world.hold_kp, world.hold_kd, world.hold_target
+    kp, kd, target = world.hold.kp, world.hold.kd, world.hold.target
     names = list(world.joint_names)
     world.close()
     comms = subprocess.Popen([sys.executable, *os.environ.get("BENCH_COMMS_PREFIX", "").split(),

@@ -130,7 +130,6 @@ class CommsManager(Node):
         self.world = EscherWorld(scenario_with_overrides(p), gui=p["gui"], physics_rate=p["physics_rate"],
                                  solver_iterations=int(p["solver_iterations"]) or None)
         self.joint_names = list(self.world.joint_names)
-        self.joint_index = {n: i for i, n in enumerate(self.joint_names)}
         self.substeps = max(1, int(round(p["physics_rate"] / p["control_rate"])))
         self.forced_hold = bool(p["joint_hold"])
         self.controller_active = False
@@ -195,23 +194,12 @@ class CommsManager(Node):
             self.on_command(msg)
 
     def validate_command(self, msg: JointState) -> tuple[np.ndarray | None, str]:
-        """Efforts in world joint order, or None and why the command is malformed."""
-        if len(msg.name) != len(msg.effort):
-            return None, f"{len(msg.name)} names but {len(msg.effort)} efforts"
-        if msg.name == self.joint_names:   # the usual case: the order of /joint_states
-            efforts = np.array(msg.effort, dtype=float)
-            return (efforts, "") if np.isfinite(efforts).all() else (None, "efforts contain NaN or infinity")
-        unknown = [n for n in msg.name if n not in self.joint_index]
-        if unknown:
-            return None, f"unknown joints {unknown[:3]} (accepted: the {len(self.joint_names)} joints of /joint_states)"
-        if len(set(msg.name)) != len(self.joint_names):
-            return None, f"command names {len(set(msg.name))} distinct joints, all {len(self.joint_names)} are required"
-        values = np.asarray(msg.effort, dtype=float)
-        if not np.all(np.isfinite(values)):
-            return None, "efforts contain NaN or infinity"
-        efforts = np.zeros(len(self.joint_names))
-        efforts[[self.joint_index[n] for n in msg.name]] = values
-        return efforts, ""
+        """Efforts in world joint order, or None and why the command is malformed (the world's
+        one effort-command check, escher_core/sim/efforts.py)."""
+        try:
+            return self.world.check_efforts(msg.effort, msg.name), ""
+        except ValueError as err:
+            return None, str(err)
 
     def on_set_joint_hold(self, request, response):
         self.forced_hold = bool(request.data)

@@ -9,7 +9,7 @@ and N*m. Standing still the force is about +z (the foot pushes the leg up): the 
 rotated to the world, sum to (M - 2*m_foot)*g, where m_foot = 0.3 kg is the mass below each sensor.
 PyBullet's joint sensor (`enableJointForceTorqueSensor`, `getJointState(...)[2]`) reports the wrench
 the parent (leg) applies to the child (foot), with the torque taken about the CHILD'S CENTRE OF MASS
-(checked against the contact points: tests/test_sim_world.py); here it is negated and its torque
+(checked against the contact points: tests/core/sim/test_sensors.py); here it is negated and its torque
 moved to the sensor frame origin: t_o = t_c + (c - o) x f.
 
 IMU convention
@@ -30,14 +30,9 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
-from escher_core.rotations import quat_to_matrix  # noqa: F401  (re-exported for the sim)
+from escher_core.rotations import cross
 
 GRAVITY = np.array([0.0, 0.0, -9.81])  # m/s^2, world
-
-
-def cross(a, b) -> np.ndarray:
-    """a x b for two 3-vectors (np.cross costs ~50 us a call; this ~2 us)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 class AnkleForceTorque:

@@ -36,12 +36,12 @@ While sticking, Bullet's contact solver itself holds the pair until the tangenti
 mu_s * F_N, so the stick limit is the solver's Coulomb limit; the switch to mu_k when the pair starts to
 move gives the stick-slip drop.
 
-Engine settings (`configure_engine(client)`, checked in tests/test_stick_slip.py): the friction cone, not
-Bullet's per-axis box (`enableConeFriction=1`; the box allows 1.42 mu_s F_N along a diagonal), and no
-early exit of the solver (`solverResidualThreshold=0`, 200 iterations; with the default threshold a
-sticking box creeps at ~1 mm/s and slips at 0.2-0.3% off the limit). Measured with these settings (box
-on a plane, push rising at 0.5 N/s, three push directions): largest static friction = mu_s F_N to
-0.012%, push at slip onset = mu_s F_N to 0.03%, kinetic friction = mu_k F_N to 0.001%.
+Engine settings (`configure_engine(client)`, checked in tests/core/sim/test_stick_slip.py): the
+friction cone, not Bullet's per-axis box (`enableConeFriction=1`; the box allows 1.42 mu_s F_N along
+a diagonal), and no early exit of the solver (`solverResidualThreshold=0`, 200 iterations; with the
+default threshold a sticking box creeps at ~1 mm/s and slips at 0.2-0.3% off the limit). Measured
+with these settings (box on a plane, push rising at 0.5 N/s, three push directions): largest static
+friction = mu_s F_N to 0.012%, push at slip onset = mu_s F_N to 0.03%, kinetic friction = mu_k F_N to 0.001%.
 """
 from __future__ import annotations
 
@@ -50,10 +50,12 @@ import math
 import numpy as np
 import pybullet as p
 
-# Engine defaults that make Bullet's Coulomb limit exact (measured in tests/test_stick_slip.py):
-# the implicit friction cone (not the per-axis box that allows sqrt(2) mu along a diagonal), and no
-# early exit of the iterative solver (the default residual threshold stops it while a sticking
-# contact still creeps at ~1 mm/s with 1% of the friction force unresolved).
+from escher_core.rotations import cross
+
+# Engine defaults that make Bullet's Coulomb limit exact (measured in
+# tests/core/sim/test_stick_slip.py): the implicit friction cone (not the per-axis box that allows
+# sqrt(2) mu along a diagonal), and no early exit of the iterative solver (the default residual
+# threshold stops it while a sticking contact still creeps at ~1 mm/s with 1% of the friction force unresolved).
 DEFAULT_SOLVER_ITERATIONS = 200
 # a sticking contact counts as saturated when |F_t| >= (1 - this) * mu_s * F_N
 SATURATION_TOLERANCE = 1e-4
@@ -66,12 +68,6 @@ def configure_engine(client: int, num_solver_iterations: int = DEFAULT_SOLVER_IT
     p.setPhysicsEngineParameter(enableConeFriction=1, solverResidualThreshold=0.0,
                                 numSolverIterations=int(num_solver_iterations),
                                 physicsClientId=client)
-
-
-def _cross(a, b) -> np.ndarray:
-    """a x b for 3-vectors (np.cross costs ~25 us a call, this ~2 us)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                     a[0] * b[1] - a[1] * b[0]])
 
 
 def _finite_nonneg(name: str, value: float) -> float:
@@ -149,7 +145,7 @@ class StickSlipContact:
         else:
             s = p.getLinkState(body, link, computeLinkVelocity=1, physicsClientId=c)
             com, v, w = s[0], s[6], s[7]
-        return np.asarray(v) + _cross(w, point - np.asarray(com))
+        return np.asarray(v) + cross(w, point - np.asarray(com))
 
     def update(self) -> None:
         """Read the last step's contact, update stick/slip, set the coefficient for the next step."""
@@ -209,5 +205,5 @@ class StickSlipContact:
         force, torque = np.zeros(3), np.zeros(3)
         for q, f in self._points:
             force += f
-            torque += _cross(q - point, f)
+            torque += cross(q - point, f)
         return force, torque
