@@ -19,10 +19,10 @@ import time
 
 import numpy as np
 
+from escher_comms.hardware import EscherWorld
 from escher_core.control import MomentumController
 from escher_core.control.sim_loop import ClosedLoop
 from escher_core.model.postures import HAND_ON_BOX
-from escher_core.sim.world import EscherWorld
 
 
 def main() -> None:

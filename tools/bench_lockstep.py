@@ -23,12 +23,11 @@ import time
 import numpy as np
 import rclpy
 from escher_comms.comms_manager import float_array
+from escher_comms.hardware import EscherWorld
 from escher_ros.intake import ReadyWaiter, take
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
-
-from escher_core.sim.world import EscherWorld
 
 
 def cpu_seconds(pid: int) -> float:

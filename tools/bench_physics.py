@@ -18,7 +18,7 @@ import argparse
 import statistics
 import time
 
-from escher_core.sim.world import EscherWorld
+from escher_comms.hardware import EscherWorld
 
 
 def run(world: EscherWorld, steps: int, sensors: bool, truth: bool) -> tuple[float, float]:
