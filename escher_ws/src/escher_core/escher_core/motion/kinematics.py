@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from escher_core.dcm import dcm, omega
 from escher_core.model import RobotModel
 from escher_core.motion.manager import HAND_CONTACT_NAME, MotionInputs
-from escher_core.motion.support import dcm
 
 FOOT_CONTACTS = ("left_foot", "right_foot")
 
@@ -37,7 +37,7 @@ class MotionKinematics:
         m.update(q, v)
         feet = np.vstack([m.contact_points_world(n) for n in FOOT_CONTACTS])
         ground = float(np.mean(feet[:, 2]))
-        xi = dcm(m.com, m.vcom, ground, self.gravity)
+        xi = dcm(m.com, m.vcom, omega(m.com[2] - ground, self.gravity))
         hand_points, hand_speeds = {}, {}
         for hand, name in HAND_CONTACT_NAME.items():
             hand_points[hand] = m.contact_pose[name][0].copy()

@@ -1,4 +1,4 @@
-"""Support polygon, DCM and base tilt for fall detection and the stable-stand check.
+"""Support polygon and base tilt for fall detection and the stable-stand check (the DCM: escher_core.dcm).
 
 Everything is in the world frame, m and rad. The support polygon is the convex hull of the contact
 points' ground projections (feet corners, plus the palms in contact during multi-contact).
@@ -19,16 +19,17 @@ def convex_hull(points) -> np.ndarray:
     if len(uniq) < 3:
         return np.array(uniq, dtype=float).reshape(-1, 2)
 
-    def cross(o, a, b):
+    def turn(o, a, b):
+        """Orientation of the 2-D triangle o, a, b (> 0 counter-clockwise): the hull's predicate."""
         return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 
     lower, upper = [], []
     for p in uniq:
-        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+        while len(lower) >= 2 and turn(lower[-2], lower[-1], p) <= 0:
             lower.pop()
         lower.append(p)
     for p in reversed(uniq):
-        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+        while len(upper) >= 2 and turn(upper[-2], upper[-1], p) <= 0:
             upper.pop()
         upper.append(p)
     return np.array(lower[:-1] + upper[:-1], dtype=float)
@@ -57,17 +58,6 @@ def signed_distance(point, hull) -> float:
             break
     d = min(_segment_distance(p, h[i], h[(i + 1) % len(h)]) for i in range(len(h)))
     return d if inside else -d
-
-
-def dcm(com, com_velocity, ground_height: float, gravity: float = 9.81) -> np.ndarray:
-    """Divergent component of motion xi = c + c_dot / omega, omega = sqrt(g / (c_z - z_ground)) (m)."""
-    c = np.asarray(com, dtype=float).reshape(3)
-    cd = np.asarray(com_velocity, dtype=float).reshape(3)
-    height = c[2] - ground_height
-    if height <= 1e-3:
-        raise ValueError(f"CoM height above the ground must be > 0 m, got {height:.4f} m")
-    omega = math.sqrt(gravity / height)
-    return c + cd / omega
 
 
 def tilt_angle(quaternion_xyzw) -> float:
