@@ -101,7 +101,7 @@ def bench_tick(args) -> None:
     loop.hold(0.3)
     loop.handover()
     loop.run(0.5, before_tick=lambda k: ctrl.set_contact_weights({"right_hand": min(1.0, (k + 1) / 400)}))
-    ctrl.set_hand_wrench("right", [0.0, 0.0, 15.0])
+    ctrl.set_hand_wrench("right_hand", [0.0, 0.0, 15.0])
     loop.run(0.2)
 
     # instrument the three phases of a tick

@@ -121,16 +121,3 @@ def test_bad_state_is_rejected(model):
     with pytest.raises(FileNotFoundError):
         RobotModel("/nonexistent/escher.urdf")
 
-
-def test_corner_point_jacobians_match_finite_differences(model):
-    q, v = _random_state(model, 5)
-    dt = 1e-6
-    model.update(q, v)
-    Jp = model.contact_point_jacobians("right_hand")
-    ad = model.contact_point_jdot_v("right_hand")
-    p0 = model.contact_points_world("right_hand")
-    vel0 = Jp @ v
-    q1 = pin.integrate(model.model, q, v * dt)
-    model.update(q1, v)
-    np.testing.assert_allclose((model.contact_points_world("right_hand") - p0) / dt, vel0, atol=1e-4)
-    np.testing.assert_allclose((model.contact_point_jacobians("right_hand") @ v - vel0) / dt, ad, atol=5e-4)

@@ -44,6 +44,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool
 
 from escher_core.control import ControllerConfig, MomentumController
+from escher_core.model.names import HANDS, hand
 from escher_ros.intake import IntakeThread, TakenByCaller, serialized, take, taken_by_intake
 from escher_ros.node_main import run_node
 
@@ -168,7 +169,9 @@ class MomentumControllerNode(Node):
     def on_hand_wrench(self, msg: HandWrenchSetpoint) -> None:
         f, t = msg.wrench.force, msg.wrench.torque
         try:
-            self.ctrl.set_hand_wrench(msg.hand, [f.x, f.y, f.z], [t.x, t.y, t.z], msg.weight)
+            # the wire still spells a side ("left"/"right"); the controller takes contact names
+            name = msg.hand if msg.hand in HANDS else hand(msg.hand)
+            self.ctrl.set_hand_wrench(name, [f.x, f.y, f.z], [t.x, t.y, t.z], msg.weight)
         except ValueError as err:
             self.get_logger().warn(f"hand wrench setpoint dropped: {err}")
 

@@ -14,11 +14,10 @@ import yaml
 
 from escher_core import paths
 
-CONTACTS = ("left_foot", "right_foot", "left_hand", "right_hand")
-
 
 @dataclass
 class Friction:
+    """mu of each contact (escher_core.model.names.CONTACTS), its inner pyramid."""
     left_foot: float = 0.8
     right_foot: float = 0.8
     left_hand: float = 0.2

@@ -136,7 +136,7 @@ class WholeBodyQP:
     def world_wrench_map(self, contact: str, mu: float) -> np.ndarray:
         """G (6, 16): [force; moment about the contact frame origin] in world axes = G @ rho.
 
-        Computed from the model's last update(); `build()` leaves the tick's maps in `self.G`.
+        Computed from the model's last update() (build() fills them each tick).
         """
         model = self.model
         p, R = model.contact_pose[contact]
@@ -152,11 +152,6 @@ class WholeBodyQP:
         G[4] = (rz * bx - rx * bz).reshape(-1)
         G[5] = (rx * by - ry * bx).reshape(-1)
         return G
-
-    @property
-    def G(self) -> dict[str, np.ndarray]:
-        """The per-contact world wrench maps of the last build()."""
-        return self._G
 
     # ------------------------------------------------------------------ one tick
     def build(self, terms: list[CostTerm], mu: dict[str, float], availability: dict[str, float]) -> None:
@@ -248,11 +243,6 @@ class WholeBodyQP:
     def generalized_forces(self) -> np.ndarray:
         """M qdd + h - J_c^T B rho (nv,) of the last solution: 0 on the base rows, tau on the joints."""
         return self.last_Ax[:self.model.nv] + self.model.h
-
-    def violation(self, x: np.ndarray) -> float:
-        """Largest violation of l <= A x <= u for x (0 when feasible)."""
-        r = self._A @ x
-        return float(max(0.0, np.max(self._l - r), np.max(r - self._u)))
 
     def warm_start_from(self, other: "WholeBodyQP") -> None:
         """Start the next solve from another QP's last solution (qdd, and rho of shared contacts)."""

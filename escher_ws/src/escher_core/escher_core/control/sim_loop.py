@@ -11,7 +11,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from escher_core.control.controller import ControllerResult, MomentumController
+from escher_core.control.controller import MomentumController
+from escher_core.control.result import ControllerResult
 
 
 class ClosedLoop:
@@ -20,7 +21,6 @@ class ClosedLoop:
             raise ValueError("world and controller model disagree on the joint order")
         self.world, self.ctrl = world, controller
         self.hold_target = hold_target
-        self.results: list[ControllerResult] = []
         self.fallbacks = 0
         self.max_violation = 0.0
 

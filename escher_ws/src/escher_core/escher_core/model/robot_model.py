@@ -23,14 +23,9 @@ import numpy as np
 import pinocchio as pin
 
 from escher_core import paths
+from escher_core.model.names import CONTACT_FRAMES
+from escher_core.rotations import quat_to_matrix
 
-# contact name -> contact frame (z = contact normal, see docs/architecture.md)
-CONTACT_FRAMES = {
-    "left_foot": "l_sole",
-    "right_foot": "r_sole",
-    "left_hand": "l_palm",
-    "right_hand": "r_palm",
-}
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
@@ -105,7 +100,6 @@ class RobotModel:
             fid = m.getFrameId(frame)
             self.contacts[name] = ContactGeometry(name, frame, fid, self._corner_points(fid, links))
         self.contact_names = list(self.contacts)
-        self._pelvis_id = m.getFrameId("pelvis") if m.existFrame("pelvis") else None
         self._updated = False
         # does computeAllTerms fill both triangles of M (version-dependent)?
         qr = pin.randomConfiguration(m, -np.ones(m.nq), np.ones(m.nq))
@@ -254,41 +248,17 @@ class RobotModel:
     @property
     def base_rotation(self) -> np.ndarray:
         """Pelvis orientation R (3, 3) in the world."""
-        return pin.Quaternion(self.q[6], self.q[3], self.q[4], self.q[5]).toRotationMatrix()
+        return quat_to_matrix(self.q[3:7])
 
     def contact_points_world(self, name: str) -> np.ndarray:
         """Corner points (4, 3) of contact `name` in the world at the last update()."""
         p, R = self.contact_pose[name]
         return self.contacts[name].points @ R.T + p
 
-    def contact_point_jacobians(self, name: str) -> np.ndarray:
-        """Jacobians (4, 3, nv) of the corner points of contact `name` (world axes):
-        J_p = J_lin - [p - o]x J_ang, from the LOCAL_WORLD_ALIGNED frame Jacobian."""
-        J = self.contact_J[name]
-        o, _ = self.contact_pose[name]
-        r = self.contact_points_world(name) - o
-        out = np.empty((r.shape[0], 3, self.nv))
-        for i, ri in enumerate(r):
-            out[i] = J[:3] - np.cross(ri, J[3:].T).T
-        return out
-
-    def contact_point_jdot_v(self, name: str) -> np.ndarray:
-        """J_dot v (4, 3) of the corner points (classical acceleration at qdd = 0, world axes)."""
-        a = self.contact_Jdot_v[name]
-        w = self.contact_vel[name][3:]
-        o, _ = self.contact_pose[name]
-        r = self.contact_points_world(name) - o
-        return a[:3] + np.cross(a[3:], r) + np.cross(w, np.cross(w, r))
-
     def frame_placement(self, frame: str) -> tuple[np.ndarray, np.ndarray]:
         """(position (3,), rotation (3, 3)) of any model frame in the world at the last update()."""
         oMf = self.data.oMf[self.model.getFrameId(frame)]
         return oMf.translation.copy(), oMf.rotation.copy()
-
-    def frame_jacobian(self, frame: str) -> np.ndarray:
-        """LOCAL_WORLD_ALIGNED Jacobian (6, nv) of a model frame at the last update()."""
-        J = pin.getFrameJacobian(self.model, self.data, self.model.getFrameId(frame), _LWA)
-        return J if self._identity_order else J[:, self._v_to_user]
 
     def gravity_torques(self, q: np.ndarray) -> np.ndarray:
         """Generalized gravity vector g(q) (nv,) in user order (base rows included)."""

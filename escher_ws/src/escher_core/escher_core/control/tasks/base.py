@@ -1,6 +1,19 @@
-"""Layout of the QP variable and the cost-term record shared by the tasks."""
+"""The one task interface of the whole-body QP (the pattern of pink's Task: every task answers the
+same question from the same context object).
+
+    class MyTask(Task):
+        name = "my_task"
+        def columns(self, layout):  -> the columns of x its term covers (None: no term here)
+        def term(self, ctx):        -> CostTerm | None for this tick
+
+A term is the weighted least-squares cost  w * || A x[cols] - b ||^2  over a fixed set of columns of
+x = [qdd (nv); rho (16 per active contact)], so the QP's sparsity never changes between ticks of
+one contact set. `columns(layout)` must cover every column `term()` can use under that layout (the
+QP's sparsity pattern is built from it once per contact set).
+"""
 from __future__ import annotations
 
+import abc
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,6 +32,7 @@ class QpLayout:
         self.nx = nv + self.n_rho
         self._slices = {c: slice(nv + i * self.n_rho_per_contact, nv + (i + 1) * self.n_rho_per_contact)
                         for i, c in enumerate(self.contacts)}
+        self.qdd_cols = np.arange(nv)
 
     def rho(self, contact: str) -> slice:
         """Slice of x holding contact's rho."""
@@ -27,10 +41,6 @@ class QpLayout:
     def rho_cols(self, contact: str) -> np.ndarray:
         s = self._slices[contact]
         return np.arange(s.start, s.stop)
-
-    @property
-    def qdd_cols(self) -> np.ndarray:
-        return np.arange(self.nv)
 
 
 @dataclass
@@ -45,3 +55,37 @@ class CostTerm:
     b: np.ndarray
     weight: float | np.ndarray
     diagonal: bool = False
+
+
+@dataclass
+class TaskContext:
+    """What every task reads in one tick (the same object for all of them)."""
+
+    model: object        # escher_core.model.RobotModel after update(q, v) of this tick
+    layout: QpLayout     # the tick's QP variable: its contacts are the active ones, in order
+    t: float             # s, the tick's time
+    config: object       # escher_core.control.config.ControllerConfig: weights and gains, read each tick
+    contacts: dict       # contact name -> control.contacts.Contact (every contact, active or not)
+
+
+class Task(abc.ABC):
+    """One cost term of the QP (eq. 3.9). Subclasses set `name` and implement columns() and term()."""
+
+    name: str = ""
+
+    @classmethod
+    def for_robot(cls, model, config) -> list["Task"]:
+        """The instances the controller runs for this robot (one by default; a task per contact
+        returns one per contact of `model`)."""
+        return [cls()]
+
+    @abc.abstractmethod
+    def columns(self, layout: QpLayout) -> np.ndarray | None:
+        """Columns of x the term may use under `layout`; None when the task has no term there."""
+
+    @abc.abstractmethod
+    def term(self, ctx: TaskContext) -> CostTerm | None:
+        """This tick's cost term, or None (nothing to ask this tick)."""
+
+    def activate(self, ctx: TaskContext) -> None:
+        """The handover from joint hold: take the current state as the reference (default: none)."""

@@ -7,22 +7,16 @@
 
 The task asks A_lin qdd + (A_dot v)_lin = ldot_d, scaled by 1/m (so its units are m/s^2).
 The reference is a CoM trajectory: a hold, or a minimum-jerk shift to a target over a duration.
+omega is dcm.omega of the config, or (0) the pendulum frequency of the CoM height above the feet at
+the handover (escher_core.dcm.omega). Weights and gains: weights.momentum_linear, dcm.k_xi, dcm.k_xi_z.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from escher_core.control.tasks.base import CostTerm, QpLayout
-
-
-def dcm(com: np.ndarray, vcom: np.ndarray, omega: float) -> np.ndarray:
-    """Divergent component of motion xi (m), eq. 3.3."""
-    return np.asarray(com) + np.asarray(vcom) / omega
-
-
-def vrp(com: np.ndarray, ldot: np.ndarray, mass: float, omega: float, omega_dot: float = 0.0) -> np.ndarray:
-    """Virtual repellent point (m) of linear momentum rate ldot (N), eq. 3.4."""
-    return np.asarray(com) - np.asarray(ldot) / (mass * (omega * omega - omega_dot))
+from escher_core import dcm as lip
+from escher_core.control.tasks.base import CostTerm, QpLayout, Task, TaskContext
+from escher_core.model.names import FEET
 
 
 class ComTrajectory:
@@ -56,15 +50,13 @@ class ComTrajectory:
         return self.start + p * d, dp * d, ddp * d
 
 
-class DcmTask:
-    """Linear momentum rate from time-varying DCM / VRP control."""
+class DcmTask(Task):
+    """Linear momentum rate from time-varying DCM / VRP control (thesis 3.3)."""
 
-    def __init__(self, weight: float, k_xi: float, k_xi_z: float, omega: float):
-        if omega <= 0.0:
-            raise ValueError(f"DCM natural frequency omega must be > 0 (1/s), got {omega}")
-        self.weight = float(weight)
-        self.k = np.array([k_xi, k_xi, k_xi_z], dtype=float)
-        self.omega = float(omega)
+    name = "dcm"
+
+    def __init__(self):
+        self.omega = 0.0                 # 1/s, set at activate()
         self.omega_dot = 0.0
         self.reference: ComTrajectory | None = None
         # last values (for the status topic)
@@ -73,18 +65,37 @@ class DcmTask:
         self.r_vrp = np.zeros(3)
         self.ldot_des = np.zeros(3)
 
+    def activate(self, ctx: TaskContext) -> None:
+        """Hold the current CoM; omega from the config or the CoM height above the feet."""
+        m, cfg = ctx.model, ctx.config
+        w = cfg.dcm.omega
+        if w <= 0.0:
+            feet_z = sum(m.contact_pose[f][0][2] for f in FEET) / len(FEET)
+            w = lip.omega(m.com[2] - feet_z, -m.gravity[2])
+        self.omega, self.omega_dot = float(w), 0.0
+        self.reference = ComTrajectory(m.com.copy(), ctx.t)
+
+    def move_to(self, target, t: float, duration: float) -> None:
+        """Minimum-jerk shift of the CoM reference to `target` (m, world) over `duration` s from t."""
+        if self.reference is None:
+            raise RuntimeError("controller is not active yet: call activate() or step() first")
+        c_now, _, _ = self.reference(t)
+        self.reference.move_to(target, t, duration, c_now)
+
     def columns(self, layout: QpLayout) -> np.ndarray:
         return layout.qdd_cols
 
-    def term(self, model, layout: QpLayout, t: float) -> CostTerm:
+    def term(self, ctx: TaskContext) -> CostTerm:
+        model, cfg = ctx.model, ctx.config
         w, wd = self.omega, self.omega_dot
-        c_ref, cd_ref, cdd_ref = self.reference(t)
+        k = np.array([cfg.dcm.k_xi, cfg.dcm.k_xi, cfg.dcm.k_xi_z], dtype=float)
+        c_ref, cd_ref, cdd_ref = self.reference(ctx.t)
         self.xi_ref = c_ref + cd_ref / w
         xi_ref_dot = cd_ref + cdd_ref / w
-        self.xi = dcm(model.com, model.vcom, w)
-        xi_dot_des = xi_ref_dot - self.k * (self.xi - self.xi_ref)
+        self.xi = lip.dcm(model.com, model.vcom, w)
+        xi_dot_des = xi_ref_dot - k * (self.xi - self.xi_ref)
         self.r_vrp = self.xi - xi_dot_des / (w - wd / w)
         self.ldot_des = model.mass * (w * w - wd) * (model.com - self.r_vrp)
         inv_m = 1.0 / model.mass
-        return CostTerm(layout.qdd_cols, model.A[0:3] * inv_m,
-                        (self.ldot_des - model.Adot_v[0:3]) * inv_m, self.weight)
+        return CostTerm(ctx.layout.qdd_cols, model.A[0:3] * inv_m,
+                        (self.ldot_des - model.Adot_v[0:3]) * inv_m, float(cfg.weights.momentum_linear))

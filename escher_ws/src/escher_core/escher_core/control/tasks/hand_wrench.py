@@ -1,27 +1,31 @@
 """Desired hand wrench (thesis 4.3.2): sum of the palm's pyramid forces = setpoint, palm frame.
 
-In the palm frame the map rho -> [force; moment about the palm origin] is constant for a given mu
-(the corner points and the basis do not move in that frame), so this term is cheap.
+One task per hand contact, with a term while the hand is loaded and has a setpoint. In the palm
+frame the map rho -> [force; moment about the palm origin] is constant for a given mu (Contact
+.local_map), so this term is cheap. Weights weights.hand_wrench (force rows), weights.hand_torque
+(moment rows), times the setpoint's weight in [0, 1].
 """
 from __future__ import annotations
 
 import numpy as np
 
-from escher_core.contact.pyramid import contact_wrench_matrix, pyramid_basis
-from escher_core.control.tasks.base import CostTerm, QpLayout
+from escher_core.control.tasks.base import CostTerm, QpLayout, Task, TaskContext
+from escher_core.model.names import HANDS
 
 
-class HandWrenchTask:
-    def __init__(self, contact: str, points_local: np.ndarray, weight_force: float, weight_torque: float):
+class HandWrenchTask(Task):
+    def __init__(self, contact: str):
         self.contact = contact
-        self.points = np.asarray(points_local, dtype=float)
-        self.weight_force, self.weight_torque = float(weight_force), float(weight_torque)
+        self.name = f"hand_wrench.{contact}"
         self.wrench = np.zeros(6)
         self.scale = 0.0       # setpoint weight in [0, 1]; 0 = no setpoint
-        self._mu = None
-        self._G = None
+
+    @classmethod
+    def for_robot(cls, model, config) -> list["HandWrenchTask"]:
+        return [cls(h) for h in HANDS if h in model.contacts]
 
     def set(self, force, torque=(0.0, 0.0, 0.0), scale: float = 1.0) -> None:
+        """The setpoint: force (N) and moment about the palm origin (N*m), palm frame; scale 0 releases."""
         w = np.concatenate([np.asarray(force, dtype=float).reshape(3), np.asarray(torque, dtype=float).reshape(3)])
         if not np.all(np.isfinite(w)):
             raise ValueError(f"hand wrench setpoint must be finite (N, N m), got {w}")
@@ -29,19 +33,12 @@ class HandWrenchTask:
             raise ValueError(f"hand wrench weight must be in [0, 1], got {scale}")
         self.wrench, self.scale = w, float(scale)
 
-    def local_map(self, mu: float) -> np.ndarray:
-        """G (6, 16): [force; moment about the palm origin] in the palm frame = G @ rho."""
-        if mu != self._mu:
-            self._G = contact_wrench_matrix(self.points, pyramid_basis(mu), np.zeros(3))
-            self._mu = mu
-        return self._G
+    def columns(self, layout: QpLayout) -> np.ndarray | None:
+        return layout.rho_cols(self.contact) if self.contact in layout.contacts else None
 
-    def columns(self, layout: QpLayout):
-        return layout.rho_cols(self.contact)
-
-    def term(self, layout: QpLayout, mu: float) -> CostTerm | None:
-        if self.scale <= 0.0:
+    def term(self, ctx: TaskContext) -> CostTerm | None:
+        if self.scale <= 0.0 or self.contact not in ctx.layout.contacts:
             return None
-        w = self.scale * np.array([self.weight_force] * 3 + [self.weight_torque] * 3)
-        return CostTerm(layout.rho_cols(self.contact), self.local_map(mu), self.wrench, w)
-
+        wt = ctx.config.weights
+        w = self.scale * np.array([float(wt.hand_wrench)] * 3 + [float(wt.hand_torque)] * 3)
+        return CostTerm(ctx.layout.rho_cols(self.contact), ctx.contacts[self.contact].local_map(), self.wrench, w)

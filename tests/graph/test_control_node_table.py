@@ -3,7 +3,7 @@
 manager's part: it publishes the latched contact set (feet, then the right hand loaded over 1 s)
 and then commands the CoM 0.30 m forward on ~/com_target. The CoM gets there with the hand
 carrying the load, and nothing falls (ground truth). The closed-loop version without ROS, with
-the reasons for every constant, is tests/test_control_balance.py::test_com_moves_0_3_m_forward_leaning_on_the_table.
+the reasons for every constant, is tests/core/control/test_sim_loop.py::test_com_moves_0_3_m_forward_leaning_on_the_table.
 """
 from __future__ import annotations
 
@@ -14,9 +14,9 @@ from geometry_msgs.msg import PointStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Bool
-from test_control_balance import COM_RISE, COM_SHIFT_X, TABLE_HAND_MAX_FORCE
 
 from rosgraph import NodeProcess, Probe
+from table_scene import COM_RISE, COM_SHIFT_X, TABLE_HAND_MAX_FORCE
 
 pytestmark = pytest.mark.dds
 DOMAIN = 63

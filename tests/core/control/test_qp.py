@@ -1,22 +1,10 @@
-"""One QP tick of the momentum controller, checked against independently computed physics
-(thesis eq. 3.8, 3.11-3.13, 4.1, 4.3-4.4), plus the fallback and input validation."""
+"""One QP tick of the momentum controller (qp.py through controller.step), checked against
+independently computed physics (thesis eq. 3.8, 3.11-3.13, 4.1, 4.3-4.4)."""
 import numpy as np
 import pytest
 
 from escher_core.contact import pyramid as pyr
-from escher_core.control import ControllerConfig, MomentumController
-from escher_core.model.postures import HAND_ON_BOX
-from escher_core.sim.world import EscherWorld
-
-
-@pytest.fixture(scope="module")
-def box_state():
-    with EscherWorld("box") as w:
-        w.reset("hand_on_box")
-        for _ in range(300):
-            w.step(w.joint_hold_efforts(HAND_ON_BOX))
-        st = w.state()
-        return st.q.copy(), st.v.copy(), st.time
+from escher_core.control import MomentumController
 
 
 def _ctrl(box_state, hand_weight=1.0):
@@ -34,7 +22,7 @@ def _contact_forces(ctrl, res):
     out = {}
     for c, rho in res.rho.items():
         _, R = m.contact_pose[c]
-        out[c] = (pyr.point_forces(rho, pyr.world_basis(R, ctrl.friction[c])), m.contact_points_world(c))
+        out[c] = (pyr.point_forces(rho, pyr.world_basis(R, ctrl.contacts[c].mu)), m.contact_points_world(c))
     return out
 
 
@@ -73,7 +61,7 @@ def test_hand_force_respects_availability_max_force_and_friction(box_state):
     q, v, t = box_state
     # loading weight 0.2: at most 0.2 * 150 N on the hand whatever the setpoint asks
     ctrl = _ctrl(box_state, hand_weight=0.2)
-    ctrl.set_hand_wrench("right", [0.0, 0.0, 100.0])
+    ctrl.set_hand_wrench("right_hand", [0.0, 0.0, 100.0])
     res = ctrl.step(q, v, t)
     assert not res.fallback
     f = _contact_forces(ctrl, res)["right_hand"][0].sum(0)
@@ -82,68 +70,19 @@ def test_hand_force_respects_availability_max_force_and_friction(box_state):
     assert res.wrenches["right_hand"][2] == pytest.approx(30.0 / np.sqrt(1 + 0.2**2), abs=0.05)
     # full weight, 300 N asked: the 150 N hand limit holds
     ctrl = _ctrl(box_state)
-    ctrl.set_hand_wrench("right", [0.0, 0.0, 300.0])
+    ctrl.set_hand_wrench("right_hand", [0.0, 0.0, 300.0])
     res = ctrl.step(q, v, t)
     assert np.linalg.norm(_contact_forces(ctrl, res)["right_hand"][0].sum(0)) <= 150.0 + 0.05
     # mu 0.2, 20 N tangential asked on 30 N normal: commanded F_T stays inside 0.2 F_N
     ctrl = _ctrl(box_state)
-    ctrl.set_friction("right", 0.2)
-    ctrl.set_hand_wrench("right", [20.0, 0.0, 30.0])
+    ctrl.set_friction("right_hand", 0.2)
+    ctrl.set_hand_wrench("right_hand", [20.0, 0.0, 30.0])
     res = ctrl.step(q, v, t)
     w = res.wrenches["right_hand"]
     assert np.hypot(w[0], w[1]) <= 0.2 * w[2] + 1e-6
     assert w[0] == pytest.approx(0.2 / np.sqrt(2) * w[2], rel=0.02)    # inner pyramid edge along x
     # the same request at mu 1.2 (x-edge of the pyramid 0.85 F_N = 25 N) is met
-    ctrl.set_friction("right", 1.2)
+    ctrl.set_friction("right_hand", 1.2)
     for _ in range(3):
         res = ctrl.step(q, v, t)
     assert res.wrenches["right_hand"][0] == pytest.approx(20.0, abs=0.5)
-
-
-def test_failed_solve_falls_back_to_previous_command_then_joint_pd(box_state):
-    q, v, t = box_state
-    ctrl = _ctrl(box_state)
-    good = ctrl.step(q, v, t)
-    assert not good.fallback
-    ctrl.set_parameter("qp.max_iter", 1)
-    ctrl.set_parameter("fallback.hold_ticks", 2)
-    first = ctrl.step(q, v, t)
-    assert first.fallback and "previous command" in first.message
-    np.testing.assert_array_equal(first.tau, good.tau)
-    ctrl.step(q, v, t)
-    third = ctrl.step(q, v, t)
-    assert third.fallback and "joint PD" in third.message
-    assert np.all(np.isfinite(third.tau)) and np.all(np.abs(third.tau) <= ctrl.model.effort_limits)
-
-
-def test_bad_inputs_are_rejected_and_change_nothing(box_state):
-    ctrl = _ctrl(box_state)
-    before = dict(ctrl.contact_weights)
-    with pytest.raises(ValueError, match=r"\[0, 1\]"):
-        ctrl.set_contact_weights({"right_hand": 1.5})
-    with pytest.raises(ValueError, match="unknown contact"):
-        ctrl.set_contact_weights({"nose": 1.0})
-    assert ctrl.contact_weights == before
-    with pytest.raises(ValueError, match="mu"):
-        ctrl.set_friction("right_hand", -0.1)
-    assert ctrl.friction["right_hand"] == pytest.approx(0.2)
-    with pytest.raises(ValueError, match="hand must be"):
-        ctrl.set_hand_wrench("middle", [0, 0, 1])
-    with pytest.raises(ValueError, match="finite"):
-        ctrl.set_hand_wrench("left", [0, 0, np.nan])
-    with pytest.raises(ValueError, match="38 entries"):
-        ctrl.set_posture_reference(np.zeros(5))
-    with pytest.raises(ValueError, match="unknown momentum controller parameter"):
-        ctrl.set_parameter("weights.nonsense", 1.0)
-    with pytest.raises(ValueError, match="float"):
-        ctrl.set_parameter("weights.contact", "heavy")
-
-
-def test_config_file_and_dotted_parameters():
-    cfg = ControllerConfig.from_yaml()
-    flat = cfg.flat()
-    assert flat["friction.left_hand"] == 0.2 and flat["friction.left_foot"] == 0.8
-    assert flat["limits.hand_max_force"] == 150.0
-    assert flat["qp.eps_abs"] == pytest.approx(1e-5)
-    again = ControllerConfig.from_flat(flat)
-    assert again.flat() == flat

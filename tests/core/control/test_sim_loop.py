@@ -1,5 +1,5 @@
-"""Closed-loop acceptance of the momentum controller in EscherWorld (PyBullet, 1 kHz physics and
-1 kHz control, pure Python, no ROS).  Thesis Ch. 3.3, 4.2-4.4."""
+"""Closed-loop acceptance of the momentum controller in EscherWorld (control/sim_loop.py: PyBullet,
+1 kHz physics and 1 kHz control, pure Python, no ROS).  Thesis Ch. 3.3, 4.2-4.4."""
 from __future__ import annotations
 
 import numpy as np
@@ -8,6 +8,7 @@ import pybullet as p
 from escher_core.control import MomentumController
 from escher_core.control.sim_loop import ClosedLoop
 from escher_core.sim.world import EscherWorld
+from table_scene import COM_RISE, COM_SHIFT_X, MU_HAND, TABLE_HAND_MAX_FORCE
 
 SOLE_HALF_LENGTH = 0.11     # m, sole collision box half length (robot_description/escher.urdf)
 
@@ -84,14 +85,14 @@ def test_hand_wrench_tracking_and_friction_limit_on_box():
     truth = lambda: world.ground_truth().palms["right"]  # noqa: E731
 
     # normal force 15 N (default mu_hand 0.2)
-    ctrl.set_hand_wrench("right", [0.0, 0.0, 15.0])
+    ctrl.set_hand_wrench("right_hand", [0.0, 0.0, 15.0])
     fn = []
     loop.run(1.5, on_tick=lambda k, r: fn.append(truth().force[2]) if k >= 1000 else None)
     assert np.all(np.abs(np.array(fn) - 15.0) < 1.0), f"F_N {min(fn):.2f}..{max(fn):.2f} N, want 15 +- 1"
 
     # tangential 5 N along palm x at mu_hand 0.5 (parameter change applied at the next tick)
     ctrl.set_friction("right_hand", 0.5)
-    ctrl.set_hand_wrench("right", [5.0, 0.0, 15.0])
+    ctrl.set_hand_wrench("right_hand", [5.0, 0.0, 15.0])
     ft = []
     loop.run(1.5, on_tick=lambda k, r: ft.append(truth().force[:3]) if k >= 1000 else None)
     ft = np.array(ft)
@@ -136,24 +137,6 @@ def test_com_moves_forward_with_the_hand_carrying_load():
     assert loop.max_violation <= ctrl.config.qp.max_violation
 
 
-# The table scene (config/scenario_table.yaml, HAND_ON_TABLE; numbers from
-# tools/com_shift_feasibility.py):
-COM_SHIFT_X = 0.30          # m, thesis 4.4: "the CoM position is moved 0.3 m forward"
-# m, commanded CoM rise during the shift: the shoulder passes over the palm, so the shoulder-palm
-# distance shrinks unless the body rises with it.  Under this load the CoM settles ~7 mm below a
-# commanded height (soft DCM z task), so 0.14 m raises it ~0.133 m, which ends the arm nearly
-# straight (elbow about -0.3 rad) under the shoulder; the tool's static check at 0.13 m puts every
-# joint torque within its limit.  (0.13 m commanded ends the elbow at -0.47 rad, held at its
-# 40 N m limit.)
-COM_RISE = 0.14
-# N, limits.hand_max_force (sum of rho) for this scene instead of the default 150 N: the moment
-# about the toe line at the end, vertical palm force, needs 77 kg * 9.81 m/s^2 * 0.202 m / 0.52 m
-# = 293 N with the foot CoP on the toe line and 311 N with it 0.02 m inside the soles (CoM x
-# 0.342 m, palm 0.66 m, toes 0.14 m); sum(rho) = F_z sqrt(1 + mu^2) = 317 N for that.  320 N gives
-# that, and a larger cap only lets the controller's minimum-norm force split put more than the
-# need on the palm, which loads the elbow (its end torque: 88% of the limit at 320 N, 92% at 330 N).
-TABLE_HAND_MAX_FORCE = 320.0
-MU_HAND = 0.2               # the controller's default palm mu (config/momentum_controller.yaml)
 
 
 def test_com_moves_0_3_m_forward_leaning_on_the_table():

@@ -1,0 +1,29 @@
+"""What one controller tick returns (the node publishes it as ControllerStatus)."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class ControllerResult:
+    tau: np.ndarray                      # (38,) N m, model.joint_names order
+    active: bool
+    fallback: bool
+    qp_status: str
+    message: str
+    solve_time: float                    # s: model update + QP build + solve
+    max_violation: float                 # of the solution in the QP's own constraints
+    iterations: int = 0
+    qdd: np.ndarray | None = None        # (nv,)
+    contacts: list[str] = field(default_factory=list)
+    wrenches: dict = field(default_factory=dict)     # contact -> (6,) [f; m about the frame origin], contact frame
+    world_forces: dict = field(default_factory=dict)  # contact -> (3,) N, world
+    rho: dict = field(default_factory=dict)          # contact -> (16,)
+    friction: dict = field(default_factory=dict)     # contact -> mu
+    com: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    vcom: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    dcm: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    dcm_ref: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    vrp: np.ndarray = field(default_factory=lambda: np.zeros(3))
