@@ -18,10 +18,10 @@ Published:
 Parameters: config/momentum_controller.yaml (all dotted names, e.g. friction.right_hand); every one
 can be changed at run time through the standard parameter services and is used from the next tick.
 
-Handover: with no motion manager, the node stays silent (the comms manager holds the joints) for
-`settle_time` s of sim time after the first joint state (and at least `settle_wall_time` s of wall
-time after start, so that a motion manager's latched contact set is discovered first), then takes
-over holding the current CoM.
+Handover (escher_core/control/handover.py): with no motion manager, the node stays silent (the
+comms manager holds the joints) for `settle_time` s of sim time after the first joint state (and at
+least `settle_wall_time` s of wall time after start, so that a motion manager's latched contact set
+is discovered first), then takes over holding the current CoM.
 Once a ContactSet has arrived, the motion manager decides: an empty set or controller_active=false
 means joint hold (before the first takeover the node stays silent; after it, it sends a joint PD).
 """
@@ -30,7 +30,6 @@ from __future__ import annotations
 import functools
 import sys
 import threading
-import time
 
 import numpy as np
 import rclpy
@@ -44,6 +43,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool
 
 from escher_core.control import ControllerConfig, MomentumController
+from escher_core.control.handover import Handover
 from escher_core.model.names import HANDS, hand
 from escher_ros.intake import IntakeThread, TakenByCaller, serialized, take, taken_by_intake
 from escher_ros.node_main import run_node
@@ -69,12 +69,8 @@ class MomentumControllerNode(Node):
         self.names = list(self.ctrl.model.joint_names)
         self._js_index: tuple[tuple[str, ...], np.ndarray] | None = None
         self.odom: Odometry | None = None
-        self.first_stamp: float | None = None
         self.last_t = 0.0
-        self.motion_manager_seen = False
-        self.mm_active = True
-        self.took_over = False
-        self.start_wall = time.monotonic()
+        self.handover = Handover(self.ctrl.config)
 
         self.pub_effort = self.create_publisher(JointState, "/comms_manager/effort_commands", RELIABLE)
         self.pub_status = self.create_publisher(ControllerStatus, "~/status", RELIABLE)
@@ -153,11 +149,10 @@ class MomentumControllerNode(Node):
         except ValueError as err:
             self.get_logger().warn(f"contact set dropped: {err}")
             return
-        self.motion_manager_seen = True
+        self.handover.on_contact_set()
 
     def on_mm_active(self, msg: Bool) -> None:
-        self.motion_manager_seen = True
-        self.mm_active = bool(msg.data)
+        self.handover.on_controller_active(msg.data)
 
     def on_task_weights(self, msg: ContactSet) -> None:
         try:
@@ -192,7 +187,7 @@ class MomentumControllerNode(Node):
     def on_com_target(self, msg: PointStamped) -> None:
         """Shift the CoM reference (m, world) by a minimum-jerk move over dcm.com_ramp_time."""
         target = np.array([msg.point.x, msg.point.y, msg.point.z])
-        if not np.all(np.isfinite(target)) or not self.took_over:
+        if not np.all(np.isfinite(target)) or not self.handover.took_over:
             self.get_logger().warn("com target dropped: non-finite, or the controller is not active yet")
             return
         self.ctrl.set_com_target(target, self.last_t)
@@ -220,54 +215,33 @@ class MomentumControllerNode(Node):
         v = np.concatenate([[tl.x, tl.y, tl.z, ta.x, ta.y, ta.z], np.asarray(js.velocity)[idx]])
         return q, v
 
-    def _wanted_active(self, t: float) -> bool:
-        if self.motion_manager_seen:
-            return self.mm_active and any(w > 0 for w in self.ctrl.contact_weights.values())
-        # settle time in sim time, and enough wall time for a motion manager's latched contact set
-        # to be discovered (joint hold runs faster than real time)
-        waited = (time.monotonic() - self.start_wall) >= self.ctrl.config.settle_wall_time
-        return waited and t - self.first_stamp >= self.ctrl.config.settle_time
-
     def on_joint_states(self, js: JointState) -> None:
         t = _stamp_s(js.header.stamp)
         self.last_t = t
-        if self.first_stamp is None:
-            self.first_stamp = t
+        self.handover.on_joint_state(t)
         if self.odom is None:
             self.get_logger().info("waiting for /pelvis/odom", throttle_duration_sec=2.0)
             return
         state = self._state(js)
         if state is None:
             return
-        q, v = state
-        active = self._wanted_active(t)
-        if active:
-            try:
-                if not self.ctrl.active:
-                    self.ctrl.activate(q, v, t)
-                    self.get_logger().info("taking over from joint hold")
-                self.took_over = True
-                res = self.ctrl.step(q, v, t)
-            except ValueError as err:     # malformed state: say so, send nothing for it
-                self.get_logger().warn(f"bad state: {err}", throttle_duration_sec=1.0)
-                return
-            except Exception as err:  # noqa: BLE001 -- never die in the loop: safe joint PD instead
-                self.get_logger().error(f"controller tick failed: {err!r}", throttle_duration_sec=1.0)
-                res = self.ctrl.hold_command(q, v)
-                res.fallback, res.message = True, f"controller tick failed ({err!r}): joint PD"
-        else:
-            if self.ctrl.active:
-                self.ctrl.active = False
-                self.get_logger().info("joint hold requested: controller inactive")
-            if not self.took_over:
-                return      # the comms manager holds the joints until we first take over
-            res = self.ctrl.hold_command(q, v)
+        try:
+            command = self.handover.command(self.ctrl, *state, t)
+        except ValueError as err:     # malformed state: say so, send nothing for it
+            self.get_logger().warn(f"bad state: {err}", throttle_duration_sec=1.0)
+            return
+        if command.error:
+            self.get_logger().error(command.error, throttle_duration_sec=1.0)
+        if command.event:
+            self.get_logger().info(command.event)
+        if command.result is None:
+            return      # the comms manager holds the joints until we first take over
         cmd = JointState()
         cmd.header.stamp = js.header.stamp
         cmd.name = self.names
-        cmd.effort = res.tau.tolist()
+        cmd.effort = command.result.tau.tolist()
         self.pub_effort.publish(cmd)
-        self.publish_status(js.header.stamp, res)
+        self.publish_status(js.header.stamp, command.result)
 
     def publish_status(self, stamp, res) -> None:
         s = ControllerStatus()
