@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from escher_core.control import MomentumController
 from escher_core.control import contacts as contact_set
 from escher_core.control.tasks import QpLayout, TaskContext
 
@@ -22,3 +23,13 @@ def solve_rows(term, nx) -> np.ndarray:
     x = np.zeros(nx)
     x[term.cols] = np.linalg.lstsq(A, term.b, rcond=None)[0]
     return x
+
+
+def controller_on_box(box_state, hand_weight=1.0) -> MomentumController:
+    """A controller active at the box-scene state, posture HAND_ON_BOX, the right hand loaded."""
+    q, v, t = box_state
+    c = MomentumController()
+    c.set_posture_reference("hand_on_box")
+    c.activate(q, v, t)
+    c.set_contact_weights({"right_hand": hand_weight})
+    return c

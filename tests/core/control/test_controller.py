@@ -3,22 +3,14 @@ the task list that step() iterates over."""
 import numpy as np
 import pytest
 
-from escher_core.control import MomentumController
 from escher_core.control.tasks import CostTerm, Task
 
-
-def _ctrl(box_state, hand_weight=1.0):
-    q, v, t = box_state
-    c = MomentumController()
-    c.set_posture_reference("hand_on_box")
-    c.activate(q, v, t)
-    c.set_contact_weights({"right_hand": hand_weight})
-    return c
+from .helpers import controller_on_box
 
 
 def test_failed_solve_falls_back_to_previous_command_then_joint_pd(box_state):
     q, v, t = box_state
-    ctrl = _ctrl(box_state)
+    ctrl = controller_on_box(box_state)
     good = ctrl.step(q, v, t)
     assert not good.fallback
     ctrl.set_parameter("qp.max_iter", 1)
@@ -33,7 +25,7 @@ def test_failed_solve_falls_back_to_previous_command_then_joint_pd(box_state):
 
 
 def test_bad_inputs_are_rejected_and_change_nothing(box_state):
-    ctrl = _ctrl(box_state)
+    ctrl = controller_on_box(box_state)
     before = dict(ctrl.contact_weights)
     with pytest.raises(ValueError, match=r"\[0, 1\]"):
         ctrl.set_contact_weights({"right_hand": 1.5})
@@ -66,7 +58,7 @@ def test_the_contact_set_changes_from_tick_to_tick(box_state):
     """Contacts come and go by their loading weight alone: the QP layout follows, the weight caps
     the contact's force (a force-limit ramp), an unloaded contact carries nothing."""
     q, v, t = box_state
-    ctrl = _ctrl(box_state, hand_weight=0.0)
+    ctrl = controller_on_box(box_state, hand_weight=0.0)
     ctrl.set_hand_wrench("right_hand", [0.0, 0.0, 100.0])
     feet = ctrl.step(q, v, t)
     assert feet.contacts == ["left_foot", "right_foot"] and not feet.fallback
@@ -98,8 +90,8 @@ class NeckYawTask(Task):
 
 def test_a_new_task_is_summed_by_step_without_any_change_to_it(box_state):
     q, v, t = box_state
-    plain = _ctrl(box_state).step(q, v, t)
-    ctrl = _ctrl(box_state)
+    plain = controller_on_box(box_state).step(q, v, t)
+    ctrl = controller_on_box(box_state)
     task = NeckYawTask()
     task.joint = ctrl.model.joint_names.index("neck_yaw")
     ctrl.tasks[task.name] = task              # what one line in tasks.TASKS does for every controller

@@ -4,16 +4,8 @@ import numpy as np
 import pytest
 
 from escher_core.contact import pyramid as pyr
-from escher_core.control import MomentumController
 
-
-def _ctrl(box_state, hand_weight=1.0):
-    q, v, t = box_state
-    c = MomentumController()
-    c.set_posture_reference("hand_on_box")
-    c.activate(q, v, t)
-    c.set_contact_weights({"right_hand": hand_weight})
-    return c
+from .helpers import controller_on_box
 
 
 def _contact_forces(ctrl, res):
@@ -27,7 +19,7 @@ def _contact_forces(ctrl, res):
 
 
 def test_solution_satisfies_floating_base_dynamics_and_limits(box_state):
-    ctrl = _ctrl(box_state)
+    ctrl = controller_on_box(box_state)
     q, v, t = box_state
     res = ctrl.step(q, v, t)
     assert not res.fallback and res.qp_status == "solved"
@@ -60,7 +52,7 @@ def test_solution_satisfies_floating_base_dynamics_and_limits(box_state):
 def test_hand_force_respects_availability_max_force_and_friction(box_state):
     q, v, t = box_state
     # loading weight 0.2: at most 0.2 * 150 N on the hand whatever the setpoint asks
-    ctrl = _ctrl(box_state, hand_weight=0.2)
+    ctrl = controller_on_box(box_state, hand_weight=0.2)
     ctrl.set_hand_wrench("right_hand", [0.0, 0.0, 100.0])
     res = ctrl.step(q, v, t)
     assert not res.fallback
@@ -69,12 +61,12 @@ def test_hand_force_respects_availability_max_force_and_friction(box_state):
     # pushed to the bound: sum(rho) = 30 N of unit vectors, each with normal part 1/sqrt(1+mu^2)
     assert res.wrenches["right_hand"][2] == pytest.approx(30.0 / np.sqrt(1 + 0.2**2), abs=0.05)
     # full weight, 300 N asked: the 150 N hand limit holds
-    ctrl = _ctrl(box_state)
+    ctrl = controller_on_box(box_state)
     ctrl.set_hand_wrench("right_hand", [0.0, 0.0, 300.0])
     res = ctrl.step(q, v, t)
     assert np.linalg.norm(_contact_forces(ctrl, res)["right_hand"][0].sum(0)) <= 150.0 + 0.05
     # mu 0.2, 20 N tangential asked on 30 N normal: commanded F_T stays inside 0.2 F_N
-    ctrl = _ctrl(box_state)
+    ctrl = controller_on_box(box_state)
     ctrl.set_friction("right_hand", 0.2)
     ctrl.set_hand_wrench("right_hand", [20.0, 0.0, 30.0])
     res = ctrl.step(q, v, t)
