@@ -26,7 +26,7 @@ class EffortCheck:
         """(n,) float array of the efforts in joint_names order; ValueError if malformed."""
         if isinstance(efforts, Mapping):
             names, efforts = list(efforts), list(efforts.values())
-        if names is not None and list(names) != self.joint_names:
+        if names is not None and (names if isinstance(names, list) else list(names)) != self.joint_names:
             return self._reorder(list(names), efforts)
         tau = self._numbers(efforts)
         if tau.shape != (self.n,):
@@ -57,7 +57,7 @@ class EffortCheck:
             raise ValueError(f"efforts are not numbers ({e})") from None
 
     def _finite(self, tau: np.ndarray) -> np.ndarray:
-        bad = [self.joint_names[i] for i in np.flatnonzero(~np.isfinite(tau))]
-        if bad:
+        if not np.isfinite(tau).all():
+            bad = [self.joint_names[i] for i in np.flatnonzero(~np.isfinite(tau))]
             raise ValueError(f"non-finite effort (NaN or infinity) for joints {bad[:3]}")
         return tau
