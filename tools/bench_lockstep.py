@@ -22,6 +22,7 @@ import time
 
 import numpy as np
 import rclpy
+from escher_comms.hardware import EscherWorld
 from escher_ros.conversions import float_array
 from escher_ros.intake import ReadyWaiter, take
 from rclpy.executors import SingleThreadedExecutor
@@ -29,7 +30,6 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
 from escher_core import messages, topics
-from escher_core.sim.world import EscherWorld
 
 
 def cpu_seconds(pid: int) -> float:
@@ -47,7 +47,7 @@ def main() -> int:
     domain = 97
     env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     world = EscherWorld("standing")          # only for the PD gains and the stand-prep target
-    kp, kd, target = world.hold_kp, world.hold_kd, world.hold_target
+    kp, kd, target = world.hold.kp, world.hold.kd, world.hold.target
     names = list(world.joint_names)
     world.close()
     comms = subprocess.Popen([sys.executable, *os.environ.get("BENCH_COMMS_PREFIX", "").split(),

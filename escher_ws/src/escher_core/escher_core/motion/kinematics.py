@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from escher_core.dcm import dcm, omega
 from escher_core.model import RobotModel, names
 from escher_core.motion.signals import MotionInputs
-from escher_core.motion.support import dcm
 
 
 class MotionKinematics:
@@ -35,7 +35,7 @@ class MotionKinematics:
         m.update(q, v)
         feet = np.vstack([m.contact_points_world(n) for n in names.FEET])
         ground = float(np.mean(feet[:, 2]))
-        xi = dcm(m.com, m.vcom, ground, self.gravity)
+        xi = dcm(m.com, m.vcom, omega(m.com[2] - ground, self.gravity))
         hand_points, hand_speeds = {}, {}
         for hand in names.HANDS:
             hand_points[hand] = m.contact_pose[hand][0].copy()
