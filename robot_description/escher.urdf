@@ -18,12 +18,12 @@
     </visual>
   </link>
   <!-- IMU (KVH 1750 stand-in) in the pelvis -->
-  <joint name="pelvis_imu" type="fixed">
+  <joint name="pelvis_imu_joint" type="fixed">
     <parent link="pelvis"/>
-    <child link="pelvis_imu_link"/>
+    <child link="pelvis_imu"/>
     <origin xyz="-0.05 0 0.02" rpy="0 0 0"/>
   </joint>
-  <link name="pelvis_imu_link">
+  <link name="pelvis_imu">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.001"/>
@@ -126,10 +126,22 @@
     </inertial>
   </link>
   <!-- ankle force-torque sensor frame (ATI Mini-58 stand-in) -->
-  <joint name="l_ankle_ft" type="fixed">
+  <joint name="l_ankle_ft_joint" type="fixed">
     <parent link="l_ankle_roll_link"/>
-    <child link="l_foot"/>
+    <child link="l_ankle_ft"/>
     <origin xyz="0 0 -0.04" rpy="0 0 0"/>
+  </joint>
+  <link name="l_ankle_ft">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="1e-20"/>
+      <inertia ixx="1.66667e-25" ixy="0" ixz="0" iyy="1.66667e-25" iyz="0" izz="1.66667e-25"/>
+    </inertial>
+  </link>
+  <joint name="l_foot_joint" type="fixed">
+    <parent link="l_ankle_ft"/>
+    <child link="l_foot"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <link name="l_foot">
     <inertial>
@@ -148,12 +160,12 @@
     </collision>
   </link>
   <!-- sole centre on the bottom face, z up (contact normal) -->
-  <joint name="l_sole" type="fixed">
+  <joint name="l_sole_joint" type="fixed">
     <parent link="l_foot"/>
-    <child link="l_sole_link"/>
+    <child link="l_sole"/>
     <origin xyz="0.03 0 -0.05" rpy="0 0 0"/>
   </joint>
-  <link name="l_sole_link">
+  <link name="l_sole">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.001"/>
@@ -256,10 +268,22 @@
     </inertial>
   </link>
   <!-- ankle force-torque sensor frame (ATI Mini-58 stand-in) -->
-  <joint name="r_ankle_ft" type="fixed">
+  <joint name="r_ankle_ft_joint" type="fixed">
     <parent link="r_ankle_roll_link"/>
-    <child link="r_foot"/>
+    <child link="r_ankle_ft"/>
     <origin xyz="0 0 -0.04" rpy="0 0 0"/>
+  </joint>
+  <link name="r_ankle_ft">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="1e-20"/>
+      <inertia ixx="1.66667e-25" ixy="0" ixz="0" iyy="1.66667e-25" iyz="0" izz="1.66667e-25"/>
+    </inertial>
+  </link>
+  <joint name="r_foot_joint" type="fixed">
+    <parent link="r_ankle_ft"/>
+    <child link="r_foot"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
   <link name="r_foot">
     <inertial>
@@ -278,12 +302,12 @@
     </collision>
   </link>
   <!-- sole centre on the bottom face, z up (contact normal) -->
-  <joint name="r_sole" type="fixed">
+  <joint name="r_sole_joint" type="fixed">
     <parent link="r_foot"/>
-    <child link="r_sole_link"/>
+    <child link="r_sole"/>
     <origin xyz="0.03 0 -0.05" rpy="0 0 0"/>
   </joint>
-  <link name="r_sole_link">
+  <link name="r_sole">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.001"/>
@@ -457,12 +481,12 @@
     </collision>
   </link>
   <!-- palm pad contact face centre; z = contact normal, from the pad face into the hand -->
-  <joint name="l_palm" type="fixed">
+  <joint name="l_palm_joint" type="fixed">
     <parent link="l_hand"/>
-    <child link="l_palm_link"/>
+    <child link="l_palm"/>
     <origin xyz="-0.045 0 -0.06" rpy="0 1.57079632679 0"/>
   </joint>
-  <link name="l_palm_link">
+  <link name="l_palm">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.001"/>
@@ -704,12 +728,12 @@
     </collision>
   </link>
   <!-- palm pad contact face centre; z = contact normal, from the pad face into the hand -->
-  <joint name="r_palm" type="fixed">
+  <joint name="r_palm_joint" type="fixed">
     <parent link="r_hand"/>
-    <child link="r_palm_link"/>
+    <child link="r_palm"/>
     <origin xyz="-0.045 0 -0.06" rpy="0 1.57079632679 0"/>
   </joint>
-  <link name="r_palm_link">
+  <link name="r_palm">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.001"/>

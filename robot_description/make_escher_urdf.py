@@ -22,8 +22,14 @@ Conventions
 - Only the foot soles and the palm pads have collision shapes (boxes whose contact face is the
   z = 0 plane of the sole / palm frame, the 4 corners (+-a, +-b, 0) are the controller's contact
   points). Nothing else can touch the world or the robot itself.
-- Frame links (sole, imu, palm) carry a 1 g inertia so PyBullet and Pinocchio agree on the mass
-  (PyBullet gives a link without <inertial> 1 kg).
+- Every frame a message names is a link (a ROS frame_id is a link; tf has no fixed-joint frames):
+  the soles {l,r}_sole, the palm pads {l,r}_palm, the IMU pelvis_imu and the ankle F/T sensors
+  {l,r}_ankle_ft, each on a fixed joint named <frame>_joint (Pinocchio then has one frame of that
+  name, the link's). The sole, palm and IMU links carry a 1 g inertia so PyBullet and Pinocchio
+  agree on the mass (PyBullet gives a link without <inertial> 1 kg). The F/T sensor links carry
+  SENSOR_LINK_MASS, a negligible mass: PyBullet gives a link of mass 0 no inertia, and 1 g there
+  would move the model's CoM by 1e-6 m, enough to change a recorded run's offline estimate in its
+  last digits.
 - The feet below the ankle F/T sensors are light (FOOT_MASS) because a real ankle sensor does not
   see the mass below it: standing, the two sensors read (M - 2*FOOT_MASS)*g.
 """
@@ -36,6 +42,7 @@ from xml.sax.saxutils import quoteattr
 TOTAL_MASS = 77.0  # kg, thesis 3.1.1 (battery configuration)
 FOOT_MASS = 0.3  # kg below each ankle F/T sensor
 FRAME_MASS = 0.001  # kg of each frame link
+SENSOR_LINK_MASS = 1e-20  # kg of an ankle F/T sensor link (absorbed exactly in any sum with the foot)
 
 # Sole and palm contact boxes: half lengths a (x), b (y) and thickness t, metres.
 SOLE_A, SOLE_B, SOLE_T = 0.11, 0.06, 0.03
@@ -116,6 +123,11 @@ class Urdf:
         s.append("  </joint>")
         self.parts.append("\n".join(s))
 
+    def frame(self, name, parent, xyz, mass=FRAME_MASS, comment=None, rpy=(0.0, 0.0, 0.0), **link):
+        """A frame link `name` on the fixed joint `<name>_joint` at `xyz`/`rpy` in `parent`."""
+        self.joint(f"{name}_joint", parent, name, xyz, comment=comment, rpy=rpy)
+        self.link(name, mass, **link)
+
     def comment(self, text):
         self.parts.append(f"  <!-- {text} -->")
 
@@ -156,14 +168,14 @@ def leg(u: Urdf, s: str, sign: float) -> None:
     u.joint(f"{s}_ankle_roll", f"{s}_ankle_pitch_link", f"{s}_ankle_roll_link", (0, 0, 0), X,
             -0.4, 0.4, 100, 7.0)
     u.link(f"{s}_ankle_roll_link", 1.0, (0, 0, -0.02), (0.08, 0.08, 0.04))
-    u.joint(f"{s}_ankle_ft", f"{s}_ankle_roll_link", f"{s}_foot", (0, 0, -ANKLE_FT_Z),
-            comment="ankle force-torque sensor frame (ATI Mini-58 stand-in)")
+    u.frame(f"{s}_ankle_ft", f"{s}_ankle_roll_link", (0, 0, -ANKLE_FT_Z), SENSOR_LINK_MASS,
+            comment="ankle force-torque sensor frame (ATI Mini-58 stand-in)", size=(0.01, 0.01, 0.01))
+    u.joint(f"{s}_foot_joint", f"{s}_ankle_ft", f"{s}_foot", (0, 0, 0))
     sole_box = ((2 * SOLE_A, 2 * SOLE_B, SOLE_T), (SOLE_X, 0, -SOLE_Z + SOLE_T / 2))
     u.link(f"{s}_foot", FOOT_MASS, (SOLE_X, 0, -SOLE_Z + SOLE_T / 2), sole_box[0],
            visual=sole_box, collision=sole_box, color="rubber")
-    u.joint(f"{s}_sole", f"{s}_foot", f"{s}_sole_link", (SOLE_X, 0, -SOLE_Z),
+    u.frame(f"{s}_sole", f"{s}_foot", (SOLE_X, 0, -SOLE_Z),
             comment="sole centre on the bottom face, z up (contact normal)")
-    u.link(f"{s}_sole_link", FRAME_MASS)
 
 
 def arm(u: Urdf, s: str, sign: float) -> None:
@@ -198,11 +210,9 @@ def arm(u: Urdf, s: str, sign: float) -> None:
     pad = ((PALM_T, 2 * PALM_B, 2 * PALM_A), (-PALM_X - PALM_T / 2, 0, -PALM_Z))
     u.link(f"{s}_hand", 0.5, (0, 0, -0.06), (0.05, 0.08, HAND),
            visual=((0.05, 0.08, HAND), (0, 0, -HAND / 2)), collision=pad)
-    u.joint(f"{s}_palm", f"{s}_hand", f"{s}_palm_link", (-PALM_X - PALM_T, 0, -PALM_Z),
-            rpy=(0.0, math.pi / 2, 0.0),
-            comment="palm pad contact face centre; z = contact normal, from the pad face into the hand")
-    u.link(f"{s}_palm_link", FRAME_MASS, visual=((2 * PALM_A, 2 * PALM_B, PALM_T), (0, 0, PALM_T / 2)),
-           color="rubber")
+    u.frame(f"{s}_palm", f"{s}_hand", (-PALM_X - PALM_T, 0, -PALM_Z), rpy=(0.0, math.pi / 2, 0.0),
+            comment="palm pad contact face centre; z = contact normal, from the pad face into the hand",
+            visual=((2 * PALM_A, 2 * PALM_B, PALM_T), (0, 0, PALM_T / 2)), color="rubber")
     u.comment(f"{'left' if sign > 0 else 'right'} hand: two under-actuated fingers and a thumb "
               "(no collision shapes)")
     for name, xyz, axis, lo, hi in (
@@ -219,9 +229,7 @@ def build() -> Urdf:
     u.comment("floating base: pelvis. The pelvis mass is what makes the total exactly "
               f"{TOTAL_MASS} kg.")
     u.parts.append("PELVIS_PLACEHOLDER")
-    u.joint("pelvis_imu", "pelvis", "pelvis_imu_link", (-0.05, 0, 0.02),
-            comment="IMU (KVH 1750 stand-in) in the pelvis")
-    u.link("pelvis_imu_link", FRAME_MASS)
+    u.frame("pelvis_imu", "pelvis", (-0.05, 0, 0.02), comment="IMU (KVH 1750 stand-in) in the pelvis")
     leg(u, "l", +1.0)
     leg(u, "r", -1.0)
     u.comment("torso / neck / head: the 6 DoF beyond legs, arms and hands are "

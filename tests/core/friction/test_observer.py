@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from escher_core.friction.hand_force import (GRAVITY, ground_force_on_foot, hand_force_world,
-                                             mass_below_joint)
+                                             mass_below_frame)
 from escher_core.friction.config import EstimatorConfig
 from escher_core.friction.observer import HandForceObserver
 from escher_core.friction.ticks import SensorTick
@@ -26,7 +26,7 @@ def test_eq_5_3_balances_a_static_robot():
 
 
 def test_foot_below_the_sensor_adds_its_weight():
-    m_foot = mass_below_joint(robot_description("escher.urdf"), names.ANKLE_FT_FRAMES["right_foot"])
+    m_foot = mass_below_frame(robot_description("escher.urdf"), names.ANKLE_FT_FRAMES["right_foot"])
     assert 0.05 < m_foot < 3.0
     g = ground_force_on_foot(np.array([0.0, 0.0, 100.0]), np.eye(3), m_foot)
     assert g == pytest.approx([0.0, 0.0, 100.0 - m_foot * GRAVITY[2]])

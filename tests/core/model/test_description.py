@@ -65,11 +65,12 @@ def test_pinocchio_and_pybullet_have_the_38_named_joints_in_the_same_order(model
     n = p.getNumJoints(body, physicsClientId=c)
     infos = [p.getJointInfo(body, j, physicsClientId=c) for j in range(n)]
     revolute = [i[1].decode() for i in infos if i[2] == p.JOINT_REVOLUTE]
-    fixed = {i[1].decode() for i in infos if i[2] == p.JOINT_FIXED}
+    # every named frame is a link (what a frame_id and tf name) on the fixed joint <frame>_joint
+    fixed_child = {i[1].decode(): i[12].decode() for i in infos if i[2] == p.JOINT_FIXED}
     assert revolute == pin_names
-    assert set(FRAMES) <= fixed
     for f in FRAMES:
-        assert model.existFrame(f), f
+        assert fixed_child.get(f"{f}_joint") == f, f
+        assert [fr.type for fr in model.frames if fr.name == f] == [pin.FrameType.BODY], f
     assert p.getBodyInfo(body, physicsClientId=c)[0].decode() == "pelvis"
 
 

@@ -51,7 +51,7 @@ class Graph:
     def __init__(self, nodes: list[NodeSpec], log_dir: Path | None = None, echo: bool = False,
                  env: dict[str, str] | None = None):
         self.nodes = nodes
-        self.log_dir = log_dir or paths.repo_root() / "build" / "logs"
+        self.log_dir = log_dir or paths.work_dir("logs")
         self.echo = echo
         self.env = dict(env or os.environ)
         self.env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")

@@ -33,7 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--mu-k", type=finite_positive("--mu-k"), default=0.4, help="box kinetic friction (default 0.4)")
     add_estimate_arguments(p)
     p.add_argument("--record", metavar="PATH", help="record the run to this MCAP bag")
-    p.add_argument("--plot", metavar="PNG", default=str(paths.repo_root() / "build" / "demo" / "estimate.png"),
+    p.add_argument("--plot", metavar="PNG", default=str(paths.work_dir("demo") / "estimate.png"),
                    help="plot of F_T, F_N and mu over time (default build/demo/estimate.png)")
     p.set_defaults(func=run)
 

@@ -1,9 +1,9 @@
 """The rosbags type store used for ESCHER bags: ROS 2 Jazzy types plus escher_interfaces.
 
 The project's own message types are parsed from the `.msg` files of the escher_interfaces
-package: `<prefix>/share/escher_interfaces/msg` of the installed package first (the definitions
-the compiled typesupport was generated from, so a recorder writes schemas that match the bytes),
-else the source tree. Reading a bag prefers the schemas the bag itself carries.
+package: `<prefix>/share/escher_interfaces/msg` of the installed package first (the ament index's,
+then this interpreter's prefix: the definitions the compiled typesupport was generated from, so a
+recorder writes schemas that match the bytes), else the source tree. Reading a bag prefers the schemas the bag itself carries.
 """
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from pathlib import Path
 from rosbags.typesys import Stores, get_typestore, get_types_from_msg
 from rosbags.typesys.store import Typestore
 
-from escher_core.paths import repo_root
+from escher_core.paths import package_share, source_root
 from escher_core.bag.errors import BagError
 
 INTERFACES_PACKAGE = "escher_interfaces"
@@ -22,10 +22,10 @@ INTERFACES_PACKAGE = "escher_interfaces"
 
 def interface_msg_dir() -> Path:
     """The folder holding escher_interfaces' `.msg` files (the install first, then the source)."""
-    candidates = [
-        Path(sys.prefix) / "share" / INTERFACES_PACKAGE / "msg",
-        repo_root() / "escher_ws" / "src" / INTERFACES_PACKAGE / "msg",
-    ]
+    shares = [package_share(INTERFACES_PACKAGE), Path(sys.prefix) / "share" / INTERFACES_PACKAGE]
+    candidates = [share / "msg" for share in shares if share is not None]
+    if source_root() is not None:
+        candidates.append(source_root() / "escher_ws" / "src" / INTERFACES_PACKAGE / "msg")
     for folder in candidates:
         if folder.is_dir() and any(folder.glob("*.msg")):
             return folder

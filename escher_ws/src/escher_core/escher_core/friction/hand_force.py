@@ -19,21 +19,17 @@ import numpy as np
 GRAVITY = np.array([0.0, 0.0, -9.81])
 
 
-def mass_below_joint(urdf: str | Path, joint: str) -> float:
-    """Total mass (kg) of the links below `joint` (its child link and that link's subtree)."""
+def mass_below_frame(urdf: str | Path, frame: str) -> float:
+    """Total mass (kg) of the frame link `frame` and its subtree: what a sensor there carries."""
     root = ET.parse(urdf).getroot()
     masses = {link.get("name"): float(link.find("inertial/mass").get("value"))
               if link.find("inertial/mass") is not None else 0.0 for link in root.iter("link")}
+    if frame not in masses:
+        raise ValueError(f"{urdf} has no link '{frame}'")
     children: dict[str, list[str]] = {}
-    child_of_joint = None
     for j in root.iter("joint"):
-        parent, child = j.find("parent").get("link"), j.find("child").get("link")
-        children.setdefault(parent, []).append(child)
-        if j.get("name") == joint:
-            child_of_joint = child
-    if child_of_joint is None:
-        raise ValueError(f"{urdf} has no joint '{joint}'")
-    total, stack = 0.0, [child_of_joint]
+        children.setdefault(j.find("parent").get("link"), []).append(j.find("child").get("link"))
+    total, stack = 0.0, [frame]
     while stack:
         link = stack.pop()
         total += masses.get(link, 0.0)

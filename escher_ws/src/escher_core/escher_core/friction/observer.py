@@ -7,7 +7,7 @@ import numpy as np
 
 from escher_core.friction.cog_acceleration import CogAcceleration, check_imu_weight
 from escher_core.friction.filters import LowPass
-from escher_core.friction.hand_force import (ground_force_on_foot, hand_force_world, mass_below_joint,
+from escher_core.friction.hand_force import (ground_force_on_foot, hand_force_world, mass_below_frame,
                                              to_contact_frame)
 from escher_core.friction.ticks import SensorTick
 from escher_core.model import names
@@ -48,7 +48,7 @@ class HandForceObserver:
         self.model = model
         self.hand = names.check_hand(hand)
         self.palm_frame = names.CONTACT_FRAMES[hand]
-        self.foot_mass = {foot: mass_below_joint(model.urdf_path, frame)
+        self.foot_mass = {foot: mass_below_frame(model.urdf_path, frame)
                           for foot, frame in names.ANKLE_FT_FRAMES.items()}
         self.force_filter = {foot: LowPass(config.force_cutoff_hz, config.dt) for foot in names.FEET}
         self.cog = CogAcceleration(config.dt, config.imu_std, config.imu_jerk_std, config.kinematic_cutoff_hz,

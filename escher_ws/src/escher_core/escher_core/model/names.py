@@ -23,7 +23,7 @@ CONTACTS: tuple[str, ...] = FEET + HANDS
 
 SIDE_OF: dict[str, str] = {c: c.split("_", 1)[0] for c in CONTACTS}   # contact -> side
 
-# frames (URDF link / fixed-joint names)
+# frames: URDF link names (what a message's frame_id names; tf has a frame per link)
 WORLD_FRAME = "world"
 BASE_FRAME = "pelvis"
 IMU_FRAME = "pelvis_imu"
