@@ -4,7 +4,8 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 INTERFACES := $(wildcard escher_ws/src/escher_interfaces/msg/*.msg escher_ws/src/escher_interfaces/srv/*.srv) \
-              escher_ws/src/escher_interfaces/CMakeLists.txt escher_ws/src/escher_interfaces/package.xml
+              escher_ws/src/escher_interfaces/CMakeLists.txt escher_ws/src/escher_interfaces/package.xml \
+              $(wildcard escher_ws/underlay/*/msg/*.msg escher_ws/underlay/*/CMakeLists.txt escher_ws/underlay/*/package.xml)
 PACKAGE_FILES := $(wildcard escher_ws/src/*/package.xml escher_ws/src/*/setup.cfg)
 # the tests isolate their own DDS domains; keep discovery on this machine
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST

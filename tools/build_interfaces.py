@@ -1,4 +1,5 @@
-"""Build escher_interfaces (rosidl, plain CMake) and install it into the venv prefix.
+"""Build the message packages (rosidl, plain CMake) and install them into the venv prefix:
+tf2_msgs (escher_ws/underlay: PyPI has no wheel of it) and escher_interfaces.
 
 Usage: python tools/build_interfaces.py   (run with the venv's python; `make setup` does)
 
@@ -19,8 +20,7 @@ from pathlib import Path
 import numpy
 
 ROOT = Path(__file__).resolve().parents[1]
-SOURCE = ROOT / "escher_ws" / "src" / "escher_interfaces"
-BUILD = ROOT / "build" / "escher_interfaces"
+SOURCES = [ROOT / "escher_ws" / "underlay" / "tf2_msgs", ROOT / "escher_ws" / "src" / "escher_interfaces"]
 PREFIX = Path(sys.prefix)
 BUILDER_INCLUDE = re.compile(
     r"/opt/python/cp311-cp311/(include/python3\.11|lib/python3\.11/site-packages/numpy/_core/include)")
@@ -50,12 +50,14 @@ def main() -> int:
     print(f"repaired {repair_wheel_exports(PREFIX)} wheel export file(s)")
     env = dict(os.environ, CMAKE_PREFIX_PATH=str(PREFIX), AMENT_PREFIX_PATH=str(PREFIX))
     env["PATH"] = f"{PREFIX / 'bin'}:{env.get('PATH', '')}"
-    BUILD.mkdir(parents=True, exist_ok=True)
-    run(["cmake", "-S", str(SOURCE), "-B", str(BUILD), "-DBUILD_TESTING=OFF",
-         f"-DCMAKE_INSTALL_PREFIX={PREFIX}", f"-DPython3_EXECUTABLE={sys.executable}",
-         "-DCMAKE_BUILD_TYPE=Release"], env)
-    run(["cmake", "--build", str(BUILD), "-j", str(os.cpu_count() or 2)], env)
-    run(["cmake", "--install", str(BUILD)], env)
+    for source in SOURCES:
+        build = ROOT / "build" / source.name
+        build.mkdir(parents=True, exist_ok=True)
+        run(["cmake", "-S", str(source), "-B", str(build), "-DBUILD_TESTING=OFF",
+             f"-DCMAKE_INSTALL_PREFIX={PREFIX}", f"-DPython3_EXECUTABLE={sys.executable}",
+             "-DCMAKE_BUILD_TYPE=Release"], env)
+        run(["cmake", "--build", str(build), "-j", str(os.cpu_count() or 2)], env)
+        run(["cmake", "--install", str(build)], env)
     return 0
 
 

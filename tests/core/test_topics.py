@@ -16,10 +16,11 @@ SOURCES = [*(ROOT / "escher_ws" / "src").rglob("*.py"), *(ROOT / "tools").glob("
 def graph_names() -> set[str]:
     """Every topic and service name of escher_core.topics, relative and resolved."""
     nodes = {topics.COMMS_MANAGER, topics.MOMENTUM_CONTROLLER, topics.MOTION_MANAGER, topics.FRICTION_ESTIMATOR,
-             topics.STATE_ESTIMATOR, topics.BAG_RECORDER, topics.BAG_PLAYER, topics.GROUND_TRUTH}
+             topics.STATE_ESTIMATOR, topics.BAG_RECORDER, topics.BAG_PLAYER, topics.ROBOT_STATE_PUBLISHER,
+             topics.GROUND_TRUTH}
     found = {v for k, v in vars(topics).items() if k.isupper() and isinstance(v, str) and v not in nodes}
     found |= set(topics.ANKLE_FT.values()) | {topics.get_parameters(n) for n in (topics.MOMENTUM_CONTROLLER,)}
-    found |= {topics.ground_truth_hand(h, q) for h in names.HANDS for q in ("wrench", "slip_velocity", "sliding")}
+    found |= {topics.ground_truth_hand(h, q) for h in names.HANDS for q in ("wrench", "slip_velocity", "sliding", "pose")}
     return found | {topics.absolute(n) for n in found}
 
 

@@ -33,6 +33,7 @@ DOMAINS: dict[str, int] = {
     "multicontact": 65,
     "end_to_end": 66, "end_to_end_offline": 67, "end_to_end_large_step": 68,
     "bag_replay": 69,
+    "namespaces": 80, "robot_state_publisher": 81, "estimate_cancel": 82, "live_view": 83, "colcon_install": 84,
 }
 assert len(set(DOMAINS.values())) == len(DOMAINS), "two test subjects share a DDS domain"
 
@@ -109,9 +110,9 @@ class Probe(Session):
 
     spin_period = 0.01
 
-    def __init__(self, domain_id: int, name: str = "test_probe"):
+    def __init__(self, domain_id: int, name: str = "test_probe", namespace: str = ""):
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-        super().__init__(name, domain_id)
+        super().__init__(name, domain_id, namespace)
 
     def call(self, srv_type, name: str, request, timeout: float = 20.0):
         return super().call(srv_type, name, request, timeout)

@@ -27,8 +27,8 @@ GraphError = SessionError   # the graph did not answer or refused a request (the
 class GraphClient(Session):
     unavailable = ": is the graph running (escher launch)?"
 
-    def __init__(self, name: str = "escher_cli", domain_id: int | None = None):
-        super().__init__(name, domain_id)
+    def __init__(self, name: str = "escher_cli", domain_id: int | None = None, namespace: str = ""):
+        super().__init__(name, domain_id, namespace)
         self.motion_state: MotionState | None = None
         self.progress: list[FrictionEstimate] = []
         self.sim_time = 0.0

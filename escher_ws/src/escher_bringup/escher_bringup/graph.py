@@ -3,7 +3,12 @@
 There is no ros2 launch on PyPI; `Graph` starts each node executable as its own process with
 `--ros-args` parameters, prefixes and collects their output, and stops them all on exit
 (SIGINT first, as ros2 launch does, then SIGKILL). Each node takes its defaults from its own
-definition file (config/<node>.yaml); a NodeSpec's params override them.
+definition file (config/<node>.yaml); a ROS 2 parameter file (`params_file`, given to every node as
+`--params-file`) and then a NodeSpec's params override them.
+
+A namespace puts the whole graph under it: every node gets `-r __ns:=/<ns>` (the names are
+relative, escher_core.topics) and `-r /clock:=/<ns>/clock`, so that each graph in a DDS domain
+keeps its own sim time (rclpy's time source subscribes to the absolute /clock).
 """
 from __future__ import annotations
 
@@ -24,7 +29,16 @@ NODES = {
     topics.MOTION_MANAGER: "escher_motion.motion_manager",
     topics.FRICTION_ESTIMATOR: "escher_friction.friction_estimator",
     topics.BAG_RECORDER: "escher_bringup.bag_recorder",
+    topics.ROBOT_STATE_PUBLISHER: "escher_description.robot_state_publisher",
 }
+
+
+def namespace_args(namespace: str) -> list[str]:
+    """The remappings that put a node under `namespace` ("" or "r1" or "/r1"), its clock with it."""
+    ns = topics.check_namespace(namespace)
+    if not ns:
+        return []
+    return ["-r", f"__ns:={ns}", "-r", f"{topics.CLOCK}:={topics.clock(ns)}"]
 
 
 def ros_args(params: dict) -> list[str]:
@@ -49,8 +63,12 @@ class Graph:
     """The node processes of one run; a context manager."""
 
     def __init__(self, nodes: list[NodeSpec], log_dir: Path | None = None, echo: bool = False,
-                 env: dict[str, str] | None = None):
+                 env: dict[str, str] | None = None, namespace: str = "", params_file: str | None = None):
         self.nodes = nodes
+        self.namespace = topics.check_namespace(namespace)
+        if params_file is not None and not Path(params_file).is_file():
+            raise ValueError(f"parameter file {params_file} does not exist")
+        self.params_file = params_file
         self.log_dir = log_dir or paths.work_dir("logs")
         self.echo = echo
         self.env = dict(env or os.environ)
@@ -62,12 +80,15 @@ class Graph:
     def command(self, spec: NodeSpec) -> list[str]:
         if spec.name not in NODES:
             raise ValueError(f"unknown node '{spec.name}' (known: {', '.join(NODES)})")
-        return [sys.executable, "-m", NODES[spec.name]] + ros_args(spec.params)
+        args = ros_args(spec.params) + namespace_args(self.namespace)
+        if self.params_file:
+            args += ["--params-file", str(self.params_file)]
+        return [sys.executable, "-m", NODES[spec.name]] + args
 
     def start(self) -> "Graph":
         self.log_dir.mkdir(parents=True, exist_ok=True)
         for spec in self.nodes:
-            log = open(self.log_dir / f"{spec.name}.log", "w")
+            log = open(self.log_path(spec.name), "w")
             proc = subprocess.Popen(self.command(spec), env=self.env, stdout=subprocess.PIPE,
                                     stderr=subprocess.STDOUT, text=True, bufsize=1)
             self.procs[spec.name] = proc
@@ -88,8 +109,13 @@ class Graph:
         """Names of the nodes whose process has exited."""
         return [name for name, proc in self.procs.items() if proc.poll() is not None]
 
+    def log_path(self, name: str) -> Path:
+        """<log_dir>/<node>.log, <log_dir>/<ns>_<node>.log under a namespace."""
+        prefix = self.namespace.strip("/").replace("/", "_") + "_" if self.namespace else ""
+        return self.log_dir / f"{prefix}{name}.log"
+
     def log(self, name: str) -> str:
-        path = self.log_dir / f"{name}.log"
+        path = self.log_path(name)
         return path.read_text() if path.exists() else ""
 
     def stop(self, timeout: float = 15.0) -> None:

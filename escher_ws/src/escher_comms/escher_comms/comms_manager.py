@@ -10,7 +10,7 @@ robot is held by joint PD to the nominal stance (stand-prep) and the loop does n
 
 Names (escher_core.topics, relative; /clock absolute): published /clock, joint_states,
 left_ankle_ft/wrench, right_ankle_ft/wrench, pelvis_imu/imu, pelvis/odom,
-ground_truth/{left,right}_hand/{wrench,slip_velocity,sliding}, ground_truth/com (for tests and
+ground_truth/{left,right}_hand/{wrench,slip_velocity,sliding,pose}, ground_truth/com (for tests and
 plots only). Subscribed: ~/effort_commands (sensor_msgs/JointState: name + effort).
 Services: ~/apply_wrench (escher_interfaces/ApplyWrench), ~/set_joint_hold (std_srvs/SetBool).
 Parameters: config/comms_manager.yaml.
@@ -29,7 +29,7 @@ import time
 import numpy as np
 import rclpy
 from escher_interfaces.srv import ApplyWrench
-from geometry_msgs.msg import PointStamped, Vector3Stamped, WrenchStamped
+from geometry_msgs.msg import PointStamped, PoseStamped, Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -43,6 +43,7 @@ from builtin_interfaces.msg import Time
 
 from escher_core import messages, topics
 from escher_core.model import names
+from escher_core.rotations import matrix_to_quat
 from escher_core.sim.scenario import Scenario, load_scenario
 from escher_core.sim.world import EscherWorld
 from escher_ros.conversions import fill_quaternion, fill_vector, fill_wrench, float_array, time_from_seconds
@@ -113,6 +114,8 @@ class CommsManager(Node):
                                                      SENSOR_QOS) for h in names.HANDS}
         self.pub_gt_sliding = {h: self.create_publisher(Bool, topics.ground_truth_hand(h, "sliding"), SENSOR_QOS)
                                for h in names.HANDS}
+        self.pub_gt_pose = {h: self.create_publisher(PoseStamped, topics.ground_truth_hand(h, "pose"), SENSOR_QOS)
+                            for h in names.HANDS}
         self.pub_gt_com = self.create_publisher(PointStamped, topics.GROUND_TRUTH_COM, SENSOR_QOS)
         # taken directly in the loop (poll_commands): far cheaper than an executor spin per tick
         self.command_sub = self.create_subscription(JointState, topics.private(NODE, topics.EFFORT_COMMANDS),
@@ -195,6 +198,7 @@ class CommsManager(Node):
         self.msg_joints = JointState(name=self.joint_names)
         self.msg_gt_wrench = {h: WrenchStamped(header=Header(frame_id=names.CONTACT_FRAMES[h])) for h in names.HANDS}
         self.msg_gt_slip = {h: Vector3Stamped(header=Header(frame_id=names.CONTACT_FRAMES[h])) for h in names.HANDS}
+        self.msg_gt_pose = {h: PoseStamped(header=Header(frame_id=names.WORLD_FRAME)) for h in names.HANDS}
         self.msg_gt_com = PointStamped(header=Header(frame_id=names.WORLD_FRAME))
 
     def publish_sensors(self) -> None:
@@ -253,6 +257,12 @@ class CommsManager(Node):
             fill_vector(s.vector, palm.slip_velocity)
             publish_if_heard(self.pub_gt_slip[hand], s)
             publish_if_heard(self.pub_gt_sliding[hand], Bool(data=bool(palm.sliding)))
+            if self.pub_gt_pose[hand].get_subscription_count():
+                pose = self.msg_gt_pose[hand]
+                pose.header.stamp = t
+                fill_vector(pose.pose.position, palm.position)
+                fill_quaternion(pose.pose.orientation, matrix_to_quat(palm.rotation))
+                self.pub_gt_pose[hand].publish(pose)
         com = self.msg_gt_com
         com.header.stamp = t
         fill_vector(com.point, truth.com)

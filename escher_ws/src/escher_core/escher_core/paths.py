@@ -12,6 +12,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from escher_core.topics import ROBOT_DESCRIPTION as DESCRIPTION_FOLDER   # the folder has the topic's name
+
 PACKAGE = "escher_core"
 _HERE = Path(__file__).resolve()
 
@@ -75,7 +77,7 @@ def work_dir(name: str) -> Path:
 
 def robot_description(name: str) -> Path:
     """Path of a file in robot_description/, e.g. "escher.urdf"."""
-    return data_root() / "robot_description" / name
+    return data_root() / DESCRIPTION_FOLDER / name
 
 
 def config(name: str) -> Path:

@@ -17,6 +17,7 @@ FRICTION_ESTIMATOR = "friction_estimator"
 STATE_ESTIMATOR = "state_estimator"
 BAG_RECORDER = "bag_recorder"
 BAG_PLAYER = "bag_player"
+ROBOT_STATE_PUBLISHER = "robot_state_publisher"
 
 CLOCK = "/clock"
 
@@ -29,6 +30,11 @@ IMU = "pelvis_imu/imu"
 # the floating-base estimate
 ODOMETRY = "pelvis/odom"
 
+# the robot model and its frames (robot_state_publisher), as ROS 2's own robot_state_publisher names them
+ROBOT_DESCRIPTION = "robot_description"
+TF = "tf"
+TF_STATIC = "tf_static"
+
 # comms manager
 EFFORT_COMMANDS = f"{COMMS_MANAGER}/effort_commands"
 APPLY_WRENCH = f"{COMMS_MANAGER}/apply_wrench"
@@ -40,7 +46,7 @@ GROUND_TRUTH_COM = f"{GROUND_TRUTH}/com"
 
 
 def ground_truth_hand(hand: str, quantity: str) -> str:
-    """"ground_truth/<hand>/<quantity>" (quantity: wrench, slip_velocity, sliding)."""
+    """"ground_truth/<hand>/<quantity>" (quantity: wrench, slip_velocity, sliding, pose)."""
     return f"{GROUND_TRUTH}/{hand}/{quantity}"
 
 
@@ -53,6 +59,7 @@ MOTION_HAND_WRENCH = f"{MOTION_MANAGER}/hand_wrench"
 HAND_TASK_WEIGHTS = f"{MOTION_MANAGER}/hand_task_weights"
 CONTROLLER_ACTIVE = f"{MOTION_MANAGER}/controller_active"
 SUSPEND_SLIP_SAFEGUARD = f"{MOTION_MANAGER}/suspend_slip_safeguard"
+SUPPORT_REGION = f"{MOTION_MANAGER}/support_region"
 
 # momentum controller
 CONTROLLER_STATUS = f"{MOMENTUM_CONTROLLER}/status"
@@ -64,6 +71,7 @@ ESTIMATE = f"{FRICTION_ESTIMATOR}/estimate"
 ESTIMATOR_HAND_WRENCH = f"{FRICTION_ESTIMATOR}/hand_wrench"
 ESTIMATE_PROGRESS = f"{FRICTION_ESTIMATOR}/progress"
 ESTIMATE_RESULT = f"{FRICTION_ESTIMATOR}/result"
+CANCEL_ESTIMATE = f"{FRICTION_ESTIMATOR}/cancel"
 
 # bag player
 PLAYER_RESUME = f"{BAG_PLAYER}/resume"
@@ -73,7 +81,7 @@ PLAYER_PAUSE = f"{BAG_PLAYER}/pause"
 SENSORS = (JOINT_STATES, ODOMETRY, LEFT_ANKLE_FT, RIGHT_ANKLE_FT, IMU)
 # what the bag recorder keeps by default (`escher launch --record`): a run, re-estimable offline
 RECORDED = (*SENSORS, EFFORT_COMMANDS, MOTION_STATE, CONTROLLER_STATUS, ESTIMATE_PROGRESS, ESTIMATE_RESULT,
-            f"{GROUND_TRUTH}/*")
+            ROBOT_DESCRIPTION, TF, TF_STATIC, f"{GROUND_TRUTH}/*")
 
 
 def get_parameters(node: str) -> str:
@@ -93,6 +101,23 @@ def private(node: str, name: str) -> str:
     if not name.startswith(prefix):
         raise ValueError(f"{name!r} is not a name of node {node!r}")
     return "~/" + name[len(prefix):]
+
+
+def check_namespace(namespace: str) -> str:
+    """A graph namespace as ROS resolves it: "" (the root) or "/r1" (from "r1" or "/r1"); ValueError
+    saying what is accepted otherwise."""
+    ns = "/" + namespace.strip("/") if namespace.strip("/") else ""
+    parts = ns.split("/")[1:]
+    if not all(p and (p[0].isalpha() or p[0] == "_") and all(c.isalnum() or c == "_" for c in p) for p in parts):
+        raise ValueError(f"namespace {namespace!r} is not accepted: tokens of letters, digits and _ "
+                         "separated by /, none starting with a digit (e.g. r1 or /lab/r1)")
+    return ns
+
+
+def clock(namespace: str = "") -> str:
+    """The clock topic of a graph in `namespace`: /clock in the root, /r1/clock under /r1 (every
+    node of a namespaced graph is started with `-r /clock:=<this>`)."""
+    return absolute(CLOCK[1:], check_namespace(namespace))
 
 
 def absolute(name: str, namespace: str = "") -> str:

@@ -8,6 +8,8 @@ import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 
+from escher_core import topics
+
 
 class SessionError(RuntimeError):
     """A service was not there or did not answer (the message says which)."""
@@ -19,10 +21,13 @@ class Session:
     spin_period = 0.02       # s of wall time per executor spin
     unavailable = ""         # what to add when a service is not there (a hint for the user)
 
-    def __init__(self, name: str, domain_id: int | None = None):
+    def __init__(self, name: str, domain_id: int | None = None, namespace: str = ""):
+        """`namespace`: the graph's ("" or "/r1"): relative names and the clock resolve in it."""
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id)
-        self.node = rclpy.create_node(name, context=self.context)
+        ns = topics.check_namespace(namespace)
+        remap = ["--ros-args", "-r", f"{topics.CLOCK}:={topics.clock(ns)}"] if ns else None
+        self.node = rclpy.create_node(name, context=self.context, namespace=ns or None, cli_args=remap)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
 

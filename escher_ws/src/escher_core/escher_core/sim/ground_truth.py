@@ -10,7 +10,7 @@ order); the normal force acts along contactNormalOnB (B -> A). Expressed in the 
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
@@ -27,6 +27,8 @@ class PalmTruth:
     torque: np.ndarray  # (3,) N*m, palm frame, about the palm frame origin
     slip_velocity: np.ndarray  # (3,) m/s, palm frame: palm velocity relative to the box, tangential
     sliding: bool
+    position: np.ndarray = field(default_factory=lambda: np.zeros(3))  # (3,) m, palm frame origin, world
+    rotation: np.ndarray = field(default_factory=lambda: np.eye(3))    # palm frame -> world
 
 
 @dataclass(frozen=True)
@@ -54,10 +56,10 @@ class GroundTruthReader:
 
     def palm(self, side: str) -> PalmTruth:
         zero = np.zeros(3)
-        if self.box is None:
-            return PalmTruth(False, zero, zero.copy(), zero.copy(), False)
-        c, robot = self.body.client, self.body.robot
         o, R = self.body.link_pose(self._palm[side])
+        if self.box is None:
+            return PalmTruth(False, zero, zero.copy(), zero.copy(), False, o, R)
+        c, robot = self.body.client, self.body.robot
         sign = 1.0 if robot < self.box else -1.0
         force, torque = np.zeros(3), np.zeros(3)
         pts = p.getContactPoints(robot, self.box, self._hand[side], -1, physicsClientId=c)
@@ -72,7 +74,7 @@ class GroundTruthReader:
         contact = self.palm_contacts.get(side)
         sliding = bool(contact.sliding) if contact is not None else bool(
             len(pts) > 0 and np.linalg.norm(v) > 1e-3)
-        return PalmTruth(len(pts) > 0, R.T @ force, R.T @ torque, v, sliding)
+        return PalmTruth(len(pts) > 0, R.T @ force, R.T @ torque, v, sliding, o, R)
 
     def com(self) -> tuple[np.ndarray, np.ndarray]:
         """CoM position and velocity (world), from Pinocchio on the exact simulated state."""
