@@ -43,16 +43,16 @@ def as_dict(msg: TFMessage) -> dict:
 @pytest.fixture(scope="module")
 def received():
     d = domain("robot_state_publisher")
-    got = {"description": [], "static": [], "tf": [], "palm": []}
+    got = {"description": [], "static": [], "moving": [], "palm": []}
     with NodeProcess("escher_comms.comms_manager", d, {"scenario": "standing"}), \
             NodeProcess("escher_description.robot_state_publisher", d) as rsp, Probe(d) as probe:
         node = probe.node
         node.create_subscription(String, topics.ROBOT_DESCRIPTION, got["description"].append, LATCHED)
         node.create_subscription(TFMessage, topics.TF_STATIC, got["static"].append, LATCHED)
-        node.create_subscription(TFMessage, topics.TF, got["tf"].append, RELIABLE)
+        node.create_subscription(TFMessage, topics.TF, got["moving"].append, RELIABLE)
         node.create_subscription(PoseStamped, topics.ground_truth_hand(names.hand("right"), "pose"),
                                  got["palm"].append, RELIABLE)
-        assert probe.spin_until(lambda: len(got["tf"]) > 100 and got["palm"] and got["static"], 180), rsp.output()
+        assert probe.spin_until(lambda: len(got["moving"]) > 100 and got["palm"] and got["static"], 180), rsp.output()
     return got
 
 
@@ -70,9 +70,9 @@ def test_the_description_and_static_frames_are_the_urdfs(received):
 
 def test_tf_names_only_urdf_links_at_100_hz_of_sim_time(received):
     links = set(KinematicTree.from_file(URDF).links)
-    frames = {f for msg in received["tf"] for tf in msg.transforms for f in (tf.header.frame_id, tf.child_frame_id)}
+    frames = {f for msg in received["moving"] for tf in msg.transforms for f in (tf.header.frame_id, tf.child_frame_id)}
     assert frames - links == {names.WORLD_FRAME}
-    stamps = [messages.time_seconds(msg.transforms[-1].header.stamp) for msg in received["tf"]]
+    stamps = [messages.time_seconds(msg.transforms[-1].header.stamp) for msg in received["moving"]]
     period = np.median(np.diff(stamps))
     assert period == pytest.approx(0.01, abs=1.5e-3)
 
@@ -82,7 +82,7 @@ def test_the_right_palm_through_the_tree_is_where_the_simulator_has_it(received)
     static = as_dict(received["static"][0])
     truth_by_stamp = {messages.stamp_nanoseconds(m): m for m in received["palm"]}
     checked = 0
-    for msg in received["tf"][-50:]:
+    for msg in received["moving"][-50:]:
         stamp = next(messages.stamp_nanoseconds(tf) for tf in msg.transforms if tf.child_frame_id == names.BASE_FRAME)
         truth = truth_by_stamp.get(stamp)
         if truth is None:
