@@ -11,7 +11,7 @@ import pytest
 from escher_core import paths, topics
 from escher_core.bag import BagReader
 from escher_core.friction.config import EstimatorConfig
-from escher_core.friction.lifecycle import ContactState, EstimationLifecycle, Phase, RunCode
+from escher_core.friction.lifecycle import ContactState, EstimationLifecycle, Outcome, Phase, RunCode
 from escher_core.friction.offline import estimate_from_bag, recorded_run
 from escher_core.friction.ticks import SensorTick, TickAssembler
 from escher_core.model import names
@@ -145,3 +145,48 @@ def test_the_recorded_run_goes_to_done_with_the_offline_estimate():
     assert life.outcome().code == RunCode.OK
     assert life.last_output.result.mu_s == offline["mu_s"]      # the same ticks, the same code
     assert life.last_output.progress.phase == "done" and life.last_output.setpoint[1] == 0.0
+
+
+def test_a_pending_request_cancelled_ends_at_once_and_nothing_to_cancel_says_so():
+    life = lifecycle()
+    assert life.cancel("user") is False and life.phase == Phase.IDLE
+    assert life.accept(request(start_time=0.5), CONFIG.observer(), newest_tick_time=0.0).ok
+    assert life.cancel("user") and life.phase == Phase.CANCELLED and not life.active
+    assert all(life.on_tick(t) is None for t in still(0.0, 10))
+    assert life.outcome() == Outcome(RunCode.CANCELLED, "user")
+
+
+def test_a_cancelled_run_ramps_the_tangential_setpoint_back_to_zero_then_ends_cancelled():
+    """The sample's recorded run, cancelled 2 s into Algorithm 1 (F_T,d 2-4 N): F_T,d falls
+    monotonically to 0 over ramp_down_time, F_N,d stays, and the outcome is CANCELLED."""
+    with BagReader(SAMPLE) as reader:
+        recorded = recorded_run(reader.messages_present(tuple(topics.absolute(t) for t in
+                                                                (topics.ESTIMATE_PROGRESS, topics.ESTIMATE_RESULT))))
+        life, assembler = EstimationLifecycle(MODEL), TickAssembler(MODEL.joint_names)
+        state_topic = topics.absolute(topics.MOTION_STATE)
+        req = request(normal_force=recorded.request.normal_force, step=recorded.request.step,
+                      step_period=recorded.request.step_period, hold_time=recorded.request.hold_time,
+                      max_tangential_force=recorded.request.max_tangential_force,
+                      direction=recorded.request.direction, start_time=recorded.start_time)
+        assert life.accept(req, recorded.observer, math.nan).ok
+        steps, cancel_at = [], recorded.start_time + req.calibration_time + 2.0
+        for topic, _, msg in reader.messages([*assembler.topics, state_topic]):
+            if topic == state_topic:
+                life.on_contact_state(ContactState(msg.behavior, tuple(msg.contacts), msg.message))
+                continue
+            for tick in assembler.add(topic, msg):
+                if life.phase == Phase.RUNNING and tick.t >= cancel_at and not life.cancel_reason:
+                    assert life.cancel("user") and life.phase == Phase.RUNNING
+                step = life.on_tick(tick)
+                if step is not None:
+                    steps.append((tick.t, step))
+            if steps and steps[-1][1].ended:
+                break
+    after = [(t, s) for t, s in steps if t >= cancel_at]
+    f_t = [s.output.setpoint[1] for _, s in after]
+    assert f_t[0] > 1.0 and f_t[-1] == 0.0 and all(b <= a + 1e-12 for a, b in zip(f_t, f_t[1:]))
+    assert all(s.output.setpoint[2] == req.normal_force for _, s in after)
+    assert after[-1][0] - after[0][0] == pytest.approx(req.ramp_down_time, abs=0.002)
+    assert after[-1][1].ended and life.phase == Phase.CANCELLED
+    assert life.outcome() == Outcome(RunCode.CANCELLED, "user")
+    assert life.last_output.result.reason == "cancelled" and life.last_output.progress.phase == "done"

@@ -11,6 +11,7 @@ from rcl_interfaces.srv import GetParameters
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
 
 from escher_core import messages, topics
 from escher_core.model import names
@@ -77,7 +78,12 @@ class GraphClient(Session):
                 on_progress(self.progress[-1])
                 seen[0] = len(self.progress)
 
-        return self.call(EstimateFriction, topics.ESTIMATE, request, timeout, on_spin=report)
+        return self.call(EstimateFriction, topics.ESTIMATE, request, timeout, on_spin=report,
+                         on_interrupt=self.cancel_estimate)
+
+    def cancel_estimate(self):
+        """Cancel the running estimation (its answer then says cancelled, code CANCELLED)."""
+        return self.call(Trigger, topics.CANCEL_ESTIMATE, Trigger.Request(), 30.0)
 
     def get_parameter(self, node: str, name: str):
         res = self.call(GetParameters, topics.get_parameters(node), GetParameters.Request(names=[name]), 30.0)

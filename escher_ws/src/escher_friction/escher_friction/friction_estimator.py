@@ -1,6 +1,7 @@
 """friction_estimator: the estimation service (thesis 5.4; eq. 5.3, 5.4, Algorithm 1).
 
-Service ~/estimate (escher_interfaces/EstimateFriction). A run needs the motion manager in
+Service ~/estimate (escher_interfaces/EstimateFriction); ~/cancel (std_srvs/Trigger) ends the
+running estimation: F_T,d ramps back to 0 and the answer says cancelled (code CANCELLED). A run needs the motion manager in
 multi_contact with that hand in contact. It suspends the motion manager's slip safeguard (the run
 slides on purpose), drives the hand wrench setpoint ~/hand_wrench by Algorithm 1 from the hand
 force it infers from the ankle sensors and the CoG acceleration (escher_core.friction), publishes
@@ -31,15 +32,15 @@ from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import Imu, JointState
-from std_srvs.srv import SetBool
+from std_srvs.srv import SetBool, Trigger
 
 from escher_core import messages, topics
-from escher_core.friction.cog_acceleration import MEASURED_IMU_WEIGHT
 from escher_core.friction.config import EstimatorConfig
 from escher_core.friction.lifecycle import ContactState, EstimationLifecycle, RunCode
-from escher_core.friction.run import EstimationRun, RunOutput
+from escher_core.friction.run import RunOutput
 from escher_core.friction.ticks import TickAssembler
 from escher_core.model.robot_model import RobotModel
+from escher_friction.estimate_message import fill_estimate
 from escher_ros.conversions import fill_vector, stamped
 from escher_ros.intake import IntakeThread, TakenByCaller, taken_by_intake
 from escher_ros.node_main import run_node
@@ -50,23 +51,6 @@ SENSOR_TYPES = {topics.JOINT_STATES: JointState, topics.ODOMETRY: Odometry, topi
                 topics.RIGHT_ANKLE_FT: WrenchStamped, topics.IMU: Imu}
 SENSOR_QOS = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
-
-def fill_estimate(msg: FrictionEstimate, run: EstimationRun, out: RunOutput, ticks: int = 0,
-                  dropped: int = 0) -> FrictionEstimate:
-    p, r = out.progress, run.request
-    msg.hand, msg.f_t_desired, msg.f_n_desired = r.hand, p.f_t_desired, p.f_n_desired
-    msg.f_t, msg.f_n, msg.mu, msg.mu_s = p.f_t, p.f_n, p.mu, p.mu_s
-    msg.f_t_max, msg.f_n_at_max, msg.t_max, msg.elapsed = p.f_t_max, p.f_n_at_max, p.t_max, p.elapsed
-    msg.slip_detected, msg.phase = p.slip_detected, p.phase
-    msg.start_time, msg.step, msg.step_period = run.t0, r.step, r.step_period
-    msg.hold_time, msg.max_tangential_force, msg.direction = r.hold_time, r.max_tangential_force, r.direction
-    msg.fine_step = r.fine_step
-    msg.ticks, msg.dropped_ticks = ticks, dropped
-    setting = run.observer.cog.fixed_weight
-    msg.imu_weight_setting = MEASURED_IMU_WEIGHT if setting is None else float(setting)
-    msg.imu_weight = [float(w) for w in run.observer.cog.imu_weight]
-    return msg
 
 
 class FrictionEstimator(Node):
@@ -112,6 +96,8 @@ class FrictionEstimator(Node):
         self.controller_get = self.create_client(GetParameters, topics.get_parameters(config.controller_node),
                                                  callback_group=clients)
         self.create_service(EstimateFriction, topics.private(NODE, topics.ESTIMATE), self.on_estimate,
+                            callback_group=ReentrantCallbackGroup())
+        self.create_service(Trigger, topics.private(NODE, topics.CANCEL_ESTIMATE), self.on_cancel,
                             callback_group=ReentrantCallbackGroup())
         self.intake.start()
 
@@ -210,6 +196,14 @@ class FrictionEstimator(Node):
             with self.lock:
                 self.lifecycle.release()
 
+    def on_cancel(self, request, response):
+        with self.lock:
+            response.success = self.lifecycle.cancel("on request (~/cancel), F_T,d ramped back to 0")
+            if response.success and not self.lifecycle.active:   # it was waiting for its start tick
+                self.finished.set()
+        response.message = "cancelling the estimation" if response.success else "no estimation is running"
+        return response
+
     def wait_while_running(self, event: threading.Event, silence: float) -> bool:
         """Wait for `event` (the start or the end of the run); False if the run finished first.
         Aborts the run when no sensor tick has come for `silence` s of wall time."""
@@ -245,12 +239,13 @@ class FrictionEstimator(Node):
                 restored = self.set_controller_friction(hand, previous_mu) + " (unchanged)"
             else:
                 restored = "the controller's previous friction is unknown (unchanged)"
-            response.success, response.message = False, f"aborted: {outcome.message}; {restored}"
+            ended = "cancelled" if outcome.code == RunCode.CANCELLED else "aborted"
+            response.success, response.message = False, f"{ended}: {outcome.message}; {restored}"
             response.mu_s = float(result.mu_s) if result is not None else math.nan
             response.duration = float(result.duration) if result is not None else 0.0
         response.code = int(outcome.code)
         msg.message, msg.mu_s = response.message, response.mu_s
-        msg.phase = "done" if outcome.ok else "aborted"
+        msg.phase = "done" if outcome.ok else ended
         self.pub_result.publish(msg)
         used, dropped = self.tick_counts()
         self.get_logger().info(f"estimate: {response.message} ({used} sensor ticks, {dropped} dropped incomplete)")

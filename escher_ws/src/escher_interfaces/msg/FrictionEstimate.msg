@@ -14,9 +14,10 @@ uint8 CONTACT_LOST=5       # the motion manager left the hand's contact during t
 uint8 NO_SLIP=6            # Algorithm 1 ended without a slip (timeout or max_tangential_force)
 uint8 NO_SENSOR_DATA=7     # no sensor tick for sensor_timeout s (the simulation or replay stopped)
 uint8 INTAKE_FAILED=8      # the sensor intake stopped on an error
+uint8 CANCELLED=9          # ended by ~/cancel (Ctrl-C in escher estimate): F_T,d was ramped back to 0 first
 std_msgs/Header header
 string hand            # the hand contact: "left_hand" or "right_hand"
-uint8 state            # RUNNING, SUCCEEDED or ABORTED
+uint8 state            # RUNNING, SUCCEEDED or ABORTED (a cancelled run: ABORTED with code CANCELLED)
 uint8 code             # OK, or why it was aborted
 float64 f_t_desired    # current tangential setpoint F_T,d
 float64 f_n_desired    # normal setpoint F_N,d

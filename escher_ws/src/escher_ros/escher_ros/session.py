@@ -40,9 +40,11 @@ class Session:
             self.executor.spin_once(timeout_sec=self.spin_period)
         return bool(predicate())
 
-    def call(self, srv_type, name: str, request, timeout: float = 60.0, on_spin=None):
+    def call(self, srv_type, name: str, request, timeout: float = 60.0, on_spin=None, on_interrupt=None):
         """The response of service `name`; SessionError if it is not there or does not answer
-        within `timeout` s. `on_spin()` runs while waiting (e.g. to show progress)."""
+        within `timeout` s. `on_spin()` runs while waiting (e.g. to show progress). `on_interrupt()`,
+        if given, runs on the first Ctrl-C while waiting (e.g. to cancel what was asked), and the
+        wait for the answer goes on; a second Ctrl-C ends it."""
         client = self.node.create_client(srv_type, name)
         try:
             if not client.wait_for_service(timeout_sec=min(timeout, 60.0)):
@@ -54,7 +56,14 @@ class Session:
                     on_spin()
                 return future.done()
 
-            if not self.spin_until(done, timeout):
+            try:
+                answered = self.spin_until(done, timeout)
+            except KeyboardInterrupt:
+                if on_interrupt is None:
+                    raise
+                on_interrupt()
+                answered = self.spin_until(done, timeout)
+            if not answered:
                 raise SessionError(f"service {name} did not answer within {timeout} s")
             return future.result()
         finally:

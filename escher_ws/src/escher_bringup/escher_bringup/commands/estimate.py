@@ -2,10 +2,11 @@
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 
+from escher_bringup.commands import output
+from escher_bringup.commands.launch import namespace_argument
 from escher_bringup.commands.validate import finite_nonnegative, finite_positive
 from escher_core.model import names
 
@@ -45,23 +46,33 @@ def print_progress(msg) -> None:
           f"F_N {msg.f_n:6.2f} N  mu_s {mu_s}  {msg.phase:10s}", end="", file=sys.stderr, flush=True)
 
 
+EXIT_CANCELLED = 130   # 128 + SIGINT: the shell's status of a command ended by Ctrl-C
+
+
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("estimate", help="estimate the hand's static friction on a running graph")
+    p = sub.add_parser("estimate", help="estimate the hand's static friction on a running graph "
+                                        "(Ctrl-C cancels it: F_T,d ramps back to 0)")
     add_estimate_arguments(p)
+    p.add_argument("--namespace", default="", type=namespace_argument, help="the graph's namespace (escher launch --namespace)")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from escher_bringup.client import GraphClient, GraphError
-    with GraphClient("escher_estimate") as client:
+    from escher_interfaces.msg import FrictionEstimate
+    with GraphClient("escher_estimate", namespace=args.namespace) as client:
         try:
             response = client.estimate(estimate_request(args), on_progress=print_progress)
         except GraphError as err:
-            print(f"escher estimate: {err}", file=sys.stderr)
-            return 1
+            return output.error(args, "estimate", str(err))
+        except KeyboardInterrupt:
+            return output.error(args, "estimate", "interrupted again while cancelling: the estimator ends the run "
+                                "by itself", EXIT_CANCELLED)
     print(file=sys.stderr)
-    out = {"success": bool(response.success), "mu_s_estimate": float(response.mu_s),
-           "f_t_max": float(response.f_t_max), "f_n_at_max": float(response.f_n_at_max),
-           "duration_s": float(response.duration), "message": response.message}
-    print(json.dumps(out) if args.json else "\n".join(f"{k:14s} {v}" for k, v in out.items()))
-    return 0 if response.success else 1
+    cancelled = response.code == FrictionEstimate.CANCELLED
+    out = {"success": bool(response.success), "cancelled": cancelled, "code": int(response.code),
+           "mu_s_estimate": float(response.mu_s), "f_t_max": float(response.f_t_max),
+           "f_n_at_max": float(response.f_n_at_max), "duration_s": float(response.duration),
+           "message": response.message}
+    print(output.dumps(out) if args.json else "\n".join(f"{k:14s} {v}" for k, v in out.items()))
+    return 0 if response.success else EXIT_CANCELLED if cancelled else 1

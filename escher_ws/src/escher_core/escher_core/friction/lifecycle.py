@@ -2,13 +2,16 @@
 
     idle --accept--> pending --start tick--> running --Algorithm 1 ends--> done | aborted
                         \\--------------- abort (code, reason) -----------------/
+                        \\-- cancel --> cancelled <-- F_T,d ramped to 0 -- cancel (running)
 
 `accept` checks a request: its values, the hand's contact (now, or at its start tick for a
 scheduled start), that no other request is served, that a scheduled start is not in the past.
 Pending waits for its start tick: the next sensor tick, or the first at or after `start_time`;
 the contact is checked there. Running steps an EstimationRun each tick. A motion state without the
 hand's contact aborts the run on its next tick (the hand's setpoint is then released); a sensor
-intake failure or silence aborts at once. `release` ends the service of the request (idle again).
+intake failure or silence aborts at once. `cancel` (the user's) ends a pending request at once and
+a running one after F_T,d has been ramped back to 0, as at a normal end (code CANCELLED). `release`
+ends the service of the request (idle again).
 The friction_estimator node keeps the threads, services and messages; the decisions are here.
 """
 from __future__ import annotations
@@ -36,6 +39,7 @@ class RunCode(IntEnum):
     NO_SLIP = 6
     NO_SENSOR_DATA = 7
     INTAKE_FAILED = 8
+    CANCELLED = 9
 
 
 class Phase(Enum):
@@ -44,6 +48,7 @@ class Phase(Enum):
     RUNNING = "running"
     DONE = "done"
     ABORTED = "aborted"
+    CANCELLED = "cancelled"
 
 
 @dataclass(frozen=True)
@@ -93,6 +98,7 @@ class EstimationLifecycle:
         self.ticks = 0                  # sensor ticks the run has used
         self.abort_code = RunCode.OK    # a pending or final abort
         self.abort_reason = ""
+        self.cancel_reason = ""         # a cancel asked for
 
     # --- state ----------------------------------------------------------------------------
     @property
@@ -134,7 +140,7 @@ class EstimationLifecycle:
                 f"{newest_tick_time:.3f} s): give 0 (the next tick) or a later sim time"))
         self.phase, self.request, self.observer_config = Phase.PENDING, request, observer_config
         self.run, self.last_output, self.ticks = None, None, 0
-        self.abort_code, self.abort_reason = RunCode.OK, ""
+        self.abort_code, self.abort_reason, self.cancel_reason = RunCode.OK, "", ""
         return Outcome(RunCode.OK, "accepted")
 
     def on_contact_state(self, state: ContactState) -> None:
@@ -150,6 +156,18 @@ class EstimationLifecycle:
         if not self.active:
             return False
         self.phase = Phase.ABORTED
+        return True
+
+    def cancel(self, reason: str) -> bool:
+        """Cancel the active request: a pending one ends now, a running one ramps F_T,d back to 0
+        from its next tick on and then ends. Whether one was active (False: nothing to cancel)."""
+        if not self.active:
+            return False
+        self.cancel_reason = self.cancel_reason or reason
+        if self.phase == Phase.PENDING:
+            self.phase = Phase.CANCELLED
+        else:
+            self.run.cancel()
         return True
 
     def _abort_later(self, code: RunCode, reason: str) -> None:
@@ -179,7 +197,7 @@ class EstimationLifecycle:
             return TickOutcome(out, send_setpoint=False, started=started, ended=True, aborted=True)
         if out.done:
             slipped = bool(out.result and out.result.slip_detected)
-            self.phase = Phase.DONE if slipped else Phase.ABORTED
+            self.phase = Phase.CANCELLED if self.cancel_reason else Phase.DONE if slipped else Phase.ABORTED
             return TickOutcome(out, send_setpoint=True, started=started, ended=True, aborted=not slipped)
         return TickOutcome(out, send_setpoint=True, started=started, ended=False, aborted=False)
 
@@ -191,6 +209,8 @@ class EstimationLifecycle:
     def outcome(self) -> Outcome:
         """How the ended request went: OK (mu_s found) or the code and reason of its end."""
         result = self.last_output.result if self.last_output is not None else None
+        if self.phase == Phase.CANCELLED:
+            return Outcome(RunCode.CANCELLED, self.cancel_reason)
         if not self.abort_reason and result is not None and result.slip_detected and math.isfinite(result.mu_s):
             return Outcome(RunCode.OK, f"mu_s = {result.mu_s:.4f} (F_T,max {result.f_t_max:.3f} N at F_N "
                                        f"{result.f_n_at_max:.3f} N)")

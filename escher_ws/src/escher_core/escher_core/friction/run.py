@@ -20,6 +20,7 @@ from escher_core.model import names
 from escher_core.model.robot_model import RobotModel
 
 DIRECTIONS = {name: np.array(axis) for name, axis in names.TANGENTIAL_AXES.items()}   # palm frame
+CANCELLED = "cancelled"     # the reason of a run ended by cancel()
 
 
 @dataclass(frozen=True)
@@ -124,6 +125,13 @@ class EstimationRun:
         self.result: FrictionResult | None = None
         self.t_end: float | None = None
         self.f_t_at_end = 0.0
+        self.f_t_desired = 0.0          # N, the newest F_T,d sent
+        self.cancel_requested = False
+
+    def cancel(self) -> None:
+        """End Algorithm 1 on the next tick (reason "cancelled"): F_T,d then ramps from its value
+        back to 0 over ramp_down_time, as after a normal end, and the run reports done."""
+        self.cancel_requested = True
 
     def setpoint(self, f_t: float) -> np.ndarray:
         """Algorithm 1 line 5: f_e,d = [F_T,d along the axis, F_N,d along z] (palm frame, N)."""
@@ -141,10 +149,12 @@ class EstimationRun:
         f = self.observer(tick)
         f_t, f_n = self.averaged(tick.t, float(f @ self.axis), float(f[2]))
         alg = self.algorithm
-        if tick.t < self.t_calibrated - 1e-9:      # F_T,d = 0 while the IMU bias is estimated
+        if self.cancel_requested and self.result is None:
+            self.result, self.t_end, self.f_t_at_end = alg.stop(tick.t, CANCELLED), tick.t, self.f_t_desired
+        if self.result is None and tick.t < self.t_calibrated - 1e-9:   # F_T,d = 0 while the IMU bias is estimated
             phase, f_t_d = "calibrating", 0.0
         else:
-            if self.observer.cog.calibrating:
+            if self.observer.cog.calibrating and self.result is None:
                 self.observer.cog.finish_calibration()
             if self.result is None and alg.update(tick.t, f_t, f_n):
                 self.result, self.t_end, self.f_t_at_end = alg.result, tick.t, alg.setpoint
@@ -154,6 +164,7 @@ class EstimationRun:
                 fraction = (tick.t - self.t_end) / max(self.request.ramp_down_time, 1e-9)
                 phase = "ramp_down" if fraction < 1.0 else "done"
                 f_t_d = self.f_t_at_end * max(0.0, 1.0 - fraction)
+        self.f_t_desired = f_t_d
         f_t_max, f_n_at_max, t_max = ((alg.result.f_t_max, alg.result.f_n_at_max, alg.result.t_max)
                                       if alg.done else alg.running_max)
         mu_s = f_t_max / f_n_at_max if math.isfinite(f_n_at_max) and f_n_at_max > 0 else math.nan
