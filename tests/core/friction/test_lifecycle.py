@@ -117,20 +117,26 @@ def test_an_abort_when_nothing_runs_changes_nothing():
     assert life.abort_code == RunCode.OK
 
 
+def replaying(reader: BagReader):
+    """(lifecycle, tick assembler, motion-state topic, request) for the sample's recorded run,
+    accepted and scheduled on its recorded start tick."""
+    recorded = recorded_run(reader.messages_present(tuple(topics.absolute(t) for t in
+                                                            (topics.ESTIMATE_PROGRESS, topics.ESTIMATE_RESULT))))
+    life, assembler = EstimationLifecycle(MODEL), TickAssembler(MODEL.joint_names)
+    req = request(normal_force=recorded.request.normal_force, step=recorded.request.step,
+                  step_period=recorded.request.step_period, hold_time=recorded.request.hold_time,
+                  max_tangential_force=recorded.request.max_tangential_force,
+                  direction=recorded.request.direction, start_time=recorded.start_time)
+    assert life.accept(req, recorded.observer, math.nan).ok
+    return life, assembler, topics.absolute(topics.MOTION_STATE), req
+
+
 def test_the_recorded_run_goes_to_done_with_the_offline_estimate():
     """The sample's sensor ticks and motion states, in their recorded order, through the lifecycle
     as the node feeds it: scheduled on the recorded start tick, it ends done with the offline mu_s."""
     with BagReader(SAMPLE) as reader:
         offline = estimate_from_bag(reader.messages_present)
-        recorded = recorded_run(reader.messages_present(tuple(topics.absolute(t) for t in
-                                                                (topics.ESTIMATE_PROGRESS, topics.ESTIMATE_RESULT))))
-        life, assembler = EstimationLifecycle(MODEL), TickAssembler(MODEL.joint_names)
-        state_topic = topics.absolute(topics.MOTION_STATE)
-        req = request(normal_force=recorded.request.normal_force, step=recorded.request.step,
-                      step_period=recorded.request.step_period, hold_time=recorded.request.hold_time,
-                      max_tangential_force=recorded.request.max_tangential_force,
-                      direction=recorded.request.direction, start_time=recorded.start_time)
-        assert life.accept(req, recorded.observer, math.nan).ok
+        life, assembler, state_topic, req = replaying(reader)
         ended = None
         for topic, _, msg in reader.messages([*assembler.topics, state_topic]):
             if topic == state_topic:
@@ -160,16 +166,8 @@ def test_a_cancelled_run_ramps_the_tangential_setpoint_back_to_zero_then_ends_ca
     """The sample's recorded run, cancelled 2 s into Algorithm 1 (F_T,d 2-4 N): F_T,d falls
     monotonically to 0 over ramp_down_time, F_N,d stays, and the outcome is CANCELLED."""
     with BagReader(SAMPLE) as reader:
-        recorded = recorded_run(reader.messages_present(tuple(topics.absolute(t) for t in
-                                                                (topics.ESTIMATE_PROGRESS, topics.ESTIMATE_RESULT))))
-        life, assembler = EstimationLifecycle(MODEL), TickAssembler(MODEL.joint_names)
-        state_topic = topics.absolute(topics.MOTION_STATE)
-        req = request(normal_force=recorded.request.normal_force, step=recorded.request.step,
-                      step_period=recorded.request.step_period, hold_time=recorded.request.hold_time,
-                      max_tangential_force=recorded.request.max_tangential_force,
-                      direction=recorded.request.direction, start_time=recorded.start_time)
-        assert life.accept(req, recorded.observer, math.nan).ok
-        steps, cancel_at = [], recorded.start_time + req.calibration_time + 2.0
+        life, assembler, state_topic, req = replaying(reader)
+        steps, cancel_at = [], req.start_time + req.calibration_time + 2.0
         for topic, _, msg in reader.messages([*assembler.topics, state_topic]):
             if topic == state_topic:
                 life.on_contact_state(ContactState(msg.behavior, tuple(msg.contacts), msg.message))
