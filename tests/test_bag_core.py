@@ -19,7 +19,6 @@ from rclpy.serialization import deserialize_message, serialize_message
 
 from escher_core.bag import (BagError, BagReader, BagWriter, Pacer, bag_info, make_qos,
                              playback_window, read_messages, record_qos, replay_qos)
-from escher_core.bag import crc
 
 from builtin_interfaces.msg import Time
 from escher_interfaces.msg import FrictionEstimate, MotionState
@@ -214,6 +213,7 @@ def test_bag_is_a_rosbag2_mcap(sample_bag, written):
     """What rosbag2 and Foxglove need: profile ros2, ros2msg schemas, cdr, offered_qos_profiles,
     the rosbag2 metadata record, metadata.yaml, valid CRCs (checked by the mcap library)."""
     from mcap.reader import make_reader
+    from mcap.records import Chunk, DataEnd, Footer
     from mcap.stream_reader import StreamReader
     from rosbags.rosbag2 import Reader
 
@@ -233,7 +233,12 @@ def test_bag_is_a_rosbag2_mcap(sample_bag, written):
         assert sum(1 for _ in reader.iter_messages()) == 7
     with open(mcap, "rb") as f:  # walks every record and checks data-section and chunk CRCs
         assert sum(1 for _ in StreamReader(f, validate_crcs=True).records) > 7
-    assert crc.check(mcap) == []
+    with open(mcap, "rb") as f:  # and every CRC was computed (0 would mean "not computed")
+        records = list(StreamReader(f, emit_chunks=True).records)
+    chunks = [r for r in records if isinstance(r, Chunk)]
+    assert chunks and all(c.uncompressed_crc != 0 for c in chunks)
+    assert [r.data_section_crc != 0 for r in records if isinstance(r, DataEnd)] == [True]
+    assert [r.summary_crc != 0 for r in records if isinstance(r, Footer)] == [True]
     with Reader(sample_bag) as r:  # rosbags' rosbag2 directory reader uses metadata.yaml
         assert r.message_count == 7 and "/pelvis/odom" in r.topics
 

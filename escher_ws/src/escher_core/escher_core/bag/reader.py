@@ -1,9 +1,10 @@
 """Reading ROS 2 MCAP bags: messages in log-time order, and a summary (`info`).
 
-Accepts a rosbag2 directory holding one `.mcap` file, or a `.mcap` file. Opening checks the
-file's CRCs (crc.check) and its structure; every failure (missing,
+Accepts a rosbag2 directory holding one `.mcap` file, or a `.mcap` file, read with the mcap
+library (mcap_file: integrity checked at open, CRCs by the library). Every failure (missing,
 truncated, corrupted, not a ROS 2 bag, undecodable message) raises BagError naming the file and
-the problem.
+the problem. `recover=True` reads a truncated file (a recorder killed before close) from its
+complete chunks instead of refusing it; `BagInfo.truncation` then says how much it holds.
 """
 from __future__ import annotations
 
@@ -12,46 +13,13 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from rosbags.interfaces import Connection, Qos
-from rosbags.rosbag2 import ReaderError
-from rosbags.rosbag2.storage_mcap import McapReader
+from rosbags.interfaces import Qos
 from rosbags.serde import SerdeError
 
-from escher_core.bag import crc
+from escher_core.bag import ros2_profile
 from escher_core.bag.errors import BagError
+from escher_core.bag.mcap_file import READ_ERRORS, McapFile, Truncation
 from escher_core.bag.typestore import escher_typestore, is_base_type, types_from_schema
-
-# rosbags' wording -> what it means for the user
-_EXPLANATIONS = (
-    ("seems to be empty", "the file is empty (0 bytes)"),
-    ("File magic is invalid", "not an MCAP file (bad magic bytes at the start)"),
-    ("File end magic is invalid",
-     "truncated or not closed cleanly: the MCAP footer is missing at the end of the file "
-     "(recording killed before close, or the file was cut)"),
-    ("Invalid MCAP footer", "truncated or corrupted: the MCAP footer record is invalid"),
-    ("Invalid MCAP summary offset", "corrupted: the footer points outside the file"),
-    ("Truncated record", "truncated or corrupted: a record runs past the end of the file"),
-    ("Chunk checksum mismatch",
-     "corrupted: a chunk's CRC-32 does not match its bytes (data changed after writing)"),
-    ("Chunk size mismatch", "corrupted: a chunk's size does not match its header"),
-    ("Profile is not ros2", "not a ROS 2 bag (the MCAP profile is not 'ros2')"),
-    ("Invalid message record length", "corrupted: a message record has an impossible length"),
-    ("Invalid chunk record length", "corrupted: a chunk record has an impossible length"),
-    ("Compressed data exceeds", "corrupted: chunk data runs past its record"),
-)
-
-
-def _explain(path: Path, err: BaseException) -> BagError:
-    text = str(err)
-    for key, meaning in _EXPLANATIONS:
-        if key in text:
-            return BagError(f"bag {path}: {meaning} [{text}]")
-    return BagError(f"bag {path}: cannot be read: {type(err).__name__}: {text}")
-
-
-# what a damaged file can make rosbags' MCAP reader raise besides ReaderError
-_READ_ERRORS = (ReaderError, OSError, EOFError, ValueError, KeyError, IndexError, TypeError,
-                AssertionError, UnicodeDecodeError, OverflowError, MemoryError)
 
 
 def find_mcap(path: str | Path) -> Path:
@@ -90,6 +58,7 @@ class BagInfo:
     message_count: int = 0
     start_ns: int = 0
     end_ns: int = 0
+    truncation: Truncation | None = None  # a file cut short, read from its complete chunks
 
     @property
     def duration(self) -> float:
@@ -105,36 +74,68 @@ class BagInfo:
             "duration_s": self.duration,
             "topics": {t.name: {"type": t.msgtype, "count": t.count}
                        for t in self.topics.values()},
+            "truncated": self.truncation.as_dict() if self.truncation else None,
         }
 
 
-class BagReader:
-    """An open bag; use as a context manager or call close()."""
+@dataclass(frozen=True)
+class _Topic:
+    """A recorded topic: its MCAP channel and what the summary says of it."""
+    name: str
+    msgtype: str
+    channel_id: int
+    count: int
+    offered_qos: tuple[Qos, ...]
 
-    def __init__(self, path: str | Path) -> None:
+
+class BagReader:
+    """An open bag; use as a context manager or call close(). recover=True: a truncated file is
+    read from its complete chunks (see `truncation`) instead of raising BagError."""
+
+    def __init__(self, path: str | Path, recover: bool = False) -> None:
         self.path = find_mcap(path)
-        self._mcap = McapReader(self.path)
+        self._mcap = McapFile(self.path, recover)
         try:
-            self._mcap.open()
-        except _READ_ERRORS as err:
-            raise _explain(self.path, err) from None
-        problems = crc.check(self.path)  # changed bytes anywhere, incl. summary and indexes
-        if problems:
+            self._load()
+        except BaseException:
             self._mcap.close()
-            raise BagError(f"bag {self.path}: corrupted: " + "; ".join(problems))
-        self._by_topic: dict[str, Connection] = {}
+            raise
+
+    @property
+    def truncation(self) -> Truncation | None:
+        """What a truncated file still holds (None: the file is complete)."""
+        return self._mcap.truncation
+
+    def _load(self) -> None:
+        if self._mcap.header.profile != ros2_profile.PROFILE:
+            raise BagError(f"bag {self.path}: not a ROS 2 bag (the MCAP profile is "
+                           f"{self._mcap.header.profile!r}, not 'ros2')")
+        summary = self._mcap.summary
+        counts = summary.statistics.channel_message_counts
+        self._by_topic: dict[str, _Topic] = {}
         bag_types: dict = {}
-        for conn in self._mcap.connections:
-            if conn.topic in self._by_topic:
-                raise BagError(f"bag {self.path}: topic {conn.topic} has more than one channel "
+        for channel in summary.channels.values():
+            if channel.topic in self._by_topic:
+                raise BagError(f"bag {self.path}: topic {channel.topic} has more than one channel "
                                "(several types?); not supported")
-            self._by_topic[conn.topic] = conn
-            if not is_base_type(conn.msgtype) and conn.msgdef.data:
+            schema = summary.schemas.get(channel.schema_id)
+            if schema is None or channel.message_encoding != ros2_profile.MESSAGE_ENCODING:
+                raise BagError(f"bag {self.path}: topic {channel.topic} is not a ROS 2 channel "
+                               f"(encoding {channel.message_encoding!r}, schema "
+                               f"{'none' if schema is None else repr(schema.encoding)})")
+            try:
+                offered = ros2_profile.offered_qos(channel.metadata)
+            except Exception as err:  # YAML that rosbags cannot parse
+                raise BagError(f"bag {self.path}: corrupted: the offered QoS of {channel.topic} "
+                               f"cannot be parsed: {err}") from None
+            self._by_topic[channel.topic] = _Topic(channel.topic, schema.name, channel.id,
+                                                   counts.get(channel.id, 0), offered)
+            if not is_base_type(schema.name) and schema.data:
                 try:  # the bag's own definition of a non-standard type is the truth
-                    bag_types.update(types_from_schema(conn.msgtype, conn.msgdef.data))
+                    bag_types.update(types_from_schema(schema.name, schema.data.decode()))
                 except Exception as err:  # a schema text that rosbags cannot parse
-                    raise BagError(f"bag {self.path}: the schema of {conn.msgtype} (topic "
-                                   f"{conn.topic}) cannot be parsed: {err}") from None
+                    raise BagError(f"bag {self.path}: the schema of {schema.name} (topic "
+                                   f"{channel.topic}) cannot be parsed: {err}") from None
         self.typestore = escher_typestore(bag_types)
         missing = sorted({c.msgtype for c in self._by_topic.values()} - set(self.typestore.fielddefs))
         if missing:
@@ -142,20 +143,17 @@ class BagReader:
                            "in the bag, not a ROS 2 Jazzy or escher_interfaces type)")
 
     def info(self) -> BagInfo:
-        """Topics, types, counts and time range, from the file's summary section."""
-        meta = self._mcap.metadata
-        topics = {
-            c.topic: TopicInfo(c.topic, c.msgtype, c.msgcount,
-                               tuple(getattr(c.ext, "offered_qos_profiles", ())))
-            for c in sorted(self._by_topic.values(), key=lambda c: c.topic)
-        }
-        count = meta.message_count
-        return BagInfo(self.path, topics, count,
-                       meta.start_time if count else 0,
-                       meta.end_time - 1 if count else 0)  # rosbags' end_time is last + 1
+        """Topics, types, counts and time range, from the file's summary section (or, for a
+        truncated file, from its complete chunks)."""
+        stats = self._mcap.summary.statistics
+        topics = {t.name: TopicInfo(t.name, t.msgtype, t.count, t.offered_qos)
+                  for t in sorted(self._by_topic.values(), key=lambda t: t.name)}
+        count = stats.message_count
+        return BagInfo(self.path, topics, count, stats.message_start_time if count else 0,
+                       stats.message_end_time if count else 0, self.truncation)
 
     def topic_info(self, topic: str) -> TopicInfo:
-        return self.info().topics[self._select([topic])[0].topic]
+        return self.info().topics[self._select([topic])[0].name]
 
     def verify(self) -> BagInfo:
         """Check the whole file: the record framing, and that the messages
@@ -180,7 +178,7 @@ class BagReader:
     def topics_matching(self, patterns: Iterable[str] | None) -> list[str]:
         """Recorded topic names matching names or fnmatch patterns (None = all); BagError when a
         pattern matches nothing."""
-        return [c.topic for c in self._select(patterns)]
+        return [t.name for t in self._select(patterns)]
 
     def messages_present(self, topics: Iterable[str]) -> Iterator[tuple[str, int, object]]:
         """messages() of those of `topics` (exact names) the bag has; none if it has none of them.
@@ -188,10 +186,10 @@ class BagReader:
         present = [t for t in topics if t in self._by_topic]
         return self.messages(present) if present else iter(())
 
-    def _select(self, topics: Iterable[str] | None) -> list[Connection]:
+    def _select(self, topics: Iterable[str] | None) -> list[_Topic]:
         if topics is None:
             return list(self._by_topic.values())
-        chosen: list[Connection] = []
+        chosen: list[_Topic] = []
         for want in topics:
             hits = [c for name, c in self._by_topic.items() if fnmatch.fnmatchcase(name, want)]
             if not hits:
@@ -208,35 +206,35 @@ class BagReader:
         topics: names or fnmatch patterns (None = all); start_ns <= t < stop_ns;
         raw=True yields the CDR bytes instead of a deserialized rosbags message object.
         """
-        conns = self._select(topics)
-        if not conns:
+        chosen = self._select(topics)
+        if not chosen:
             return
-        gen = self._mcap.messages(conns, start_ns, stop_ns)
+        types = {t.name: t.msgtype for t in chosen}
+        gen = self._mcap.reader.iter_messages(topics=set(types), starting_at=start_ns,
+                                              ending_before=stop_ns, log_time_order=True)
         index = 0
         while True:
             try:
-                conn, stamp, data = next(gen)
+                _, channel, message = next(gen)
             except StopIteration:
                 return
-            except _READ_ERRORS as err:
-                raise _explain(self.path, err) from None
+            except READ_ERRORS as err:
+                raise BagError(f"bag {self.path}: corrupted: {type(err).__name__}: {err}") from None
+            topic, stamp = channel.topic, message.log_time
             if raw:
-                yield conn.topic, stamp, data
+                yield topic, stamp, message.data
             else:
                 try:
-                    msg = self.typestore.deserialize_cdr(data, conn.msgtype)
-                except (SerdeError, *_READ_ERRORS) as err:
+                    msg = self.typestore.deserialize_cdr(message.data, types[topic])
+                except (SerdeError, *READ_ERRORS) as err:
                     raise BagError(f"bag {self.path}: corrupted: message {index} (topic "
-                                   f"{conn.topic}, t = {stamp} ns) cannot be decoded as "
-                                   f"{conn.msgtype}: {err}") from None
-                yield conn.topic, stamp, msg
+                                   f"{topic}, t = {stamp} ns) cannot be decoded as "
+                                   f"{types[topic]}: {err}") from None
+                yield topic, stamp, msg
             index += 1
 
     def close(self) -> None:
-        try:
-            self._mcap.close()
-        except Exception:  # closing a damaged file must not hide the first error
-            pass
+        self._mcap.close()
 
     def __enter__(self) -> "BagReader":
         return self
@@ -246,9 +244,10 @@ class BagReader:
         return False
 
 
-def bag_info(path: str | Path, verify: bool = False) -> BagInfo:
-    """Summary of the bag at path (verify=True also reads every message)."""
-    with BagReader(path) as reader:
+def bag_info(path: str | Path, verify: bool = False, recover: bool = False) -> BagInfo:
+    """Summary of the bag at path (verify=True also reads every message; recover=True reads a
+    truncated file's complete chunks)."""
+    with BagReader(path, recover) as reader:
         return reader.verify() if verify else reader.info()
 
 
