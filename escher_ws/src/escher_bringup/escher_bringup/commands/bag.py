@@ -1,7 +1,10 @@
 """`escher bag info|plot|estimate|trim PATH`: offline bag tools, no ROS process needed.
 
 Every bag problem is reported as one line `escher bag <cmd>: error: bag <file>: <problem>` on
-stderr with exit status 1, never a traceback.
+stderr with exit status 1, never a traceback. A truncated bag (a recorder killed before close) is
+read from its complete chunks: the command prints what they hold, one line
+`escher bag <cmd>: warning: bag <file>: truncated ...: recovered N messages, S s ...` on stderr,
+and exits with status 1 (the bag is damaged, the output covers only the recovered part).
 """
 from __future__ import annotations
 
@@ -68,12 +71,22 @@ def run_trim(args: argparse.Namespace) -> int:
     return 0
 
 
+def _truncated(args: argparse.Namespace, path, truncation) -> int:
+    """The exit status for a bag read whole (0) or from the complete chunks of a truncated file
+    (EXIT_BAG_ERROR, after one warning line on stderr)."""
+    if truncation is None:
+        return 0
+    print(f"escher bag {args.bag_command}: warning: bag {path}: {truncation.describe()}",
+          file=sys.stderr)
+    return EXIT_BAG_ERROR
+
+
 def run_info(args: argparse.Namespace) -> int:
     from escher_core.bag import bag_info
-    info = bag_info(args.path, verify=not args.no_verify)
+    info = bag_info(args.path, verify=not args.no_verify, recover=True)
     if args.json:
         print(json.dumps(info.as_dict(), indent=2))
-        return 0
+        return _truncated(args, info.path, info.truncation)
     print(f"bag:       {info.path}")
     print(f"duration:  {info.duration:.3f} s")
     print(f"start:     {_seconds(info.start_ns)} s")
@@ -83,7 +96,8 @@ def run_info(args: argparse.Namespace) -> int:
     width = max((len(t) for t in info.topics), default=0)
     for name, topic in info.topics.items():
         print(f"  {name:<{width}}  {topic.count:>8}  {topic.msgtype}")
-    return 0
+    sys.stdout.flush()
+    return _truncated(args, info.path, info.truncation)
 
 
 def _seconds(ns: int) -> str:
@@ -98,7 +112,8 @@ def run_plot(args: argparse.Namespace) -> int:
 
     from escher_core.bag import BagError, BagReader
 
-    with BagReader(args.path) as reader:
+    with BagReader(args.path, recover=True) as reader:
+        path, truncation = reader.path, reader.truncation
         present = reader.info().topics
         wanted = [t for t in (PROGRESS_TOPIC, *ANKLE_TOPICS.values()) if t in present]
         if not wanted:
@@ -144,8 +159,8 @@ def run_plot(args: argparse.Namespace) -> int:
         raise BagError(f"bag {args.path}: cannot write plot {args.output}: {err}") from None
     finally:
         plt.close(fig)
-    print(f"wrote {args.output} ({', '.join(wanted)})")
-    return 0
+    print(f"wrote {args.output} ({', '.join(wanted)})", flush=True)
+    return _truncated(args, path, truncation)
 
 
 def _load_offline_estimator():
@@ -174,15 +189,18 @@ def run_estimate(args: argparse.Namespace) -> int:
               "(escher_core.friction.offline.estimate_from_bag does not exist)", file=sys.stderr)
         return EXIT_NO_ESTIMATOR
     from escher_core.bag import BagReader
-    with BagReader(args.path) as reader:
+    with BagReader(args.path, recover=True) as reader:
+        truncation = reader.truncation
         try:
             result = _as_dict(estimate_from_bag(reader.messages_present))
         except ValueError as err:  # OfflineError: the bag lacks what the estimate needs
-            print(f"escher bag estimate: error: bag {reader.path}: {err}", file=sys.stderr)
+            cut = f" [{truncation.describe()}]" if truncation else ""
+            print(f"escher bag estimate: error: bag {reader.path}: {err}{cut}", file=sys.stderr)
             return EXIT_BAG_ERROR
     if args.json:
         print(json.dumps(result, indent=2, default=float))
     else:
         for key, value in result.items():
             print(f"{key}: {value}")
-    return 0
+    sys.stdout.flush()
+    return _truncated(args, reader.path, truncation)
