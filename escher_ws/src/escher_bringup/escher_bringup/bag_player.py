@@ -44,6 +44,7 @@ from std_srvs.srv import Trigger
 
 from escher_core.bag import BagError, BagReader, Pacer, playback_window, replay_qos
 from escher_bringup.bag_ros import message_class, stop_on_signals, to_rclpy_qos
+from escher_ros.transport import use_escher_profile
 
 
 class BagPlayer(Node):
@@ -208,6 +209,7 @@ class BagPlayer(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
+    use_escher_profile()
     rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     stop = stop_on_signals()
     try:

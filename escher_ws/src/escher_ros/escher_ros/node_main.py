@@ -9,6 +9,8 @@ from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedE
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 
+from escher_ros.transport import use_escher_profile
+
 
 def run_node(name: str, make_node: Callable[[], Node], argv: list[str] | None = None,
              executor: Callable[[], Executor] = SingleThreadedExecutor,
@@ -19,6 +21,7 @@ def run_node(name: str, make_node: Callable[[], Node], argv: list[str] | None = 
     `name: what is wrong` on stderr and exit status 2, nothing started. Otherwise exit status 0.
     `spin(node, executor)` replaces `executor.spin()` for a node with its own loop.
     """
+    use_escher_profile()
     rclpy.init(args=argv if argv is not None else sys.argv)
     try:
         node = make_node()
