@@ -9,16 +9,24 @@ Parameters
 - discovery_period (float, s, default 0.2): wall-clock period of the topic discovery.
 
 - log_time (string, default "receive"): "receive" = this node's ROS clock at receipt (sim time
-  with use_sim_time:=true, as the graph runs; wall time otherwise), the rosbag2 convention;
+  with use_sim_time:=true, as the graph runs: the last /clock taken before the message, since
+  /clock is taken in turn with the recorded topics; wall time otherwise), the rosbag2 convention;
   "header" = the message's header.stamp for types whose first field is a std_msgs/Header
   (deterministic in lockstep: the sim tick the message belongs to), receipt time for the others
   and for messages with a zero stamp.
 
-Messages are taken as raw CDR (subscription raw=True) and written unchanged: no re-encoding. The publishers' offered QoS are
+Messages are taken as raw CDR and written unchanged: no re-encoding. They are taken by the main
+thread with an rcl wait set and `take()` (escher_ros.intake), not by an executor callback each:
+at all the demo's topics (14 at 1 kHz) an executor's cost per callback would keep the recorder
+behind (tools/bag_durability.py). The executor, on its own thread, runs discovery, the flush of
+a quiet bag and the subscriptions' QoS events. The publishers' offered QoS are
 stored per topic. Messages that DDS reports lost (the subscription's message_lost event, e.g. a
 sample a keep-last publisher dropped before it could be repaired) are counted, logged and stored
 in the bag's custom_data `escher.lost_messages` (JSON {topic: count}). SIGINT and SIGTERM: take
-what is still queued, then close the bag (index, summary, metadata.yaml, CRCs) and exit 0.
+what is still queued, then close the bag (last chunk, summary, metadata.yaml) and exit 0.
+The bag is streamed (escher_core.bag.BagWriter): memory stays bounded however long the recording,
+and a recorder killed with SIGKILL leaves every chunk but the last second readable
+(`escher bag info` / `escher bag estimate` say it was truncated and how much they recovered).
 """
 from __future__ import annotations
 
@@ -26,18 +34,26 @@ import fnmatch
 import json
 import struct
 import sys
+import threading
 import time
 from datetime import datetime, timezone
 
 import rclpy
+from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
+from rclpy.subscription import Subscription
+from rosgraph_msgs.msg import Clock as RosClock
 
+from escher_core import topics
 from escher_core.bag import BagError, BagWriter, record_qos
 from escher_bringup.bag_ros import message_class, stop_on_signals, to_bag_qos, to_rclpy_qos
+from escher_ros.intake import ReadyWaiter, take, taken_by_intake
+from escher_ros.transport import use_escher_profile
 
 DEFAULT_TOPICS = [
     "/joint_states", "/left_ankle_ft/wrench", "/right_ankle_ft/wrench", "/pelvis_imu/imu",
@@ -48,6 +64,28 @@ DEFAULT_TOPICS = [
 LOG_TIMES = ("receive", "header")
 DRAIN_QUIET = 0.3   # s without a message before the bag is closed after a stop signal
 DRAIN_MAX = 5.0     # s at most spent draining
+CLOCK_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT)  # matches any /clock
+
+
+def cdr_stamp_ns(data: bytes) -> int:
+    """The builtin_interfaces/Time that starts a CDR message (a Header's stamp, a Clock), ns; 0
+    for a message too short to hold one."""
+    if len(data) < 12:
+        return 0
+    # CDR: 4-byte encapsulation (byte 1: little endian), then int32 sec, uint32 nanosec
+    sec, nsec = struct.unpack_from("<iI" if data[1] else ">iI", data, 4)
+    return sec * 1_000_000_000 + nsec
+
+
+class EventsOnly(ReentrantCallbackGroup):
+    """The group of the recorded subscriptions: the executor runs their QoS event handlers
+    (message lost) but never the subscriptions themselves, whose messages the intake takes."""
+
+    def can_execute(self, entity) -> bool:
+        return not isinstance(entity, Subscription)
+
+    def beginning_execution(self, entity) -> bool:
+        return not isinstance(entity, Subscription)
 
 
 class BagRecorder(Node):
@@ -67,11 +105,20 @@ class BagRecorder(Node):
         if self.depth < 1:
             raise BagError(f"parameter depth must be >= 1, got {self.depth}")
         self.writer = BagWriter(self.output)
+        self.lock = threading.Lock()   # the writer: intake (main thread) and executor callbacks
+        self.group = EventsOnly()
         self.subscriptions_by_topic: dict[str, object] = {}
+        self.handlers: list[tuple] = []   # (subscription, writer of its raw messages), in turn
+        self.sim_time = bool(self.get_parameter("use_sim_time").value)
+        self.sim_now_ns = 0
+        if self.sim_time:   # the receipt clock, taken in turn with the messages it times
+            self.handlers.append((self.create_subscription(
+                RosClock, topics.CLOCK, taken_by_intake, CLOCK_QOS, raw=True,
+                callback_group=self.group), self._on_clock))
         self.skipped: set[str] = set()
         self.lost: dict[str, int] = {}
         self.last_message = time.monotonic()
-        # discovery runs on the wall clock: sim time may stand still
+        # discovery (and the flush of a quiet bag) runs on the wall clock: sim time may stand still
         self.create_timer(period, self.discover, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"recording {self.patterns} to {self.writer.path}")
         self.discover()
@@ -80,6 +127,7 @@ class BagRecorder(Node):
         return any(fnmatch.fnmatchcase(topic, p) for p in self.patterns)
 
     def discover(self) -> None:
+        self.flush_if_due()
         for topic, types in self.get_topic_names_and_types():
             if topic in self.subscriptions_by_topic or topic in self.skipped or not self.wanted(topic):
                 continue
@@ -90,7 +138,8 @@ class BagRecorder(Node):
             try:
                 cls = message_class(msgtype)
                 offered = [to_bag_qos(p.qos_profile) for p in publishers]
-                self.writer.add_topic(topic, msgtype, offered)
+                with self.lock:
+                    self.writer.add_topic(topic, msgtype, offered)
             except (ValueError, BagError) as err:
                 self.get_logger().error(f"not recording {topic}: {err}")
                 self.skipped.add(topic)
@@ -98,30 +147,83 @@ class BagRecorder(Node):
             qos = to_rclpy_qos(record_qos(offered, self.depth))
             events = SubscriptionEventCallbacks(message_lost=self._on_lost(topic))
             stamped = self.log_time == "header" and self._starts_with_header(msgtype)
-            self.subscriptions_by_topic[topic] = self.create_subscription(
-                cls, topic, self._callback(topic, stamped), qos, raw=True, event_callbacks=events)
+            sub = self.create_subscription(cls, topic, taken_by_intake, qos, raw=True,
+                                           event_callbacks=events, callback_group=self.group)
+            with self.lock:
+                self.subscriptions_by_topic[topic] = sub
+                self.handlers.append((sub, self._callback(topic, stamped)))
             self.get_logger().info(f"recording {topic} [{msgtype}]")
+
+    def flush_if_due(self) -> None:
+        """Chunks on disk at least every flush period (BagWriter), also while no message arrives."""
+        with self.lock:
+            self.writer.flush_if_due()
+
+    def take_ready(self, waiter: ReadyWaiter, handlers: list, timeout: float) -> int:
+        """Wait up to timeout s for messages, then take and write every queued one (the topics
+        in turn, one message each per round); the number written. handlers: (subscription,
+        writer of its raw messages) for the subscriptions of waiter."""
+        if not waiter.wait(timeout):
+            return 0
+        written = 0
+        pending = list(handlers)
+        with self.lock:
+            while pending:
+                for item in list(pending):
+                    data = take(item[0], raw=True)
+                    if data is None:
+                        pending.remove(item)
+                        continue
+                    item[1](data)
+                    written += 1
+        if written:
+            self.last_message = time.monotonic()
+        return written
+
+    def intake(self, stop: threading.Event) -> None:
+        """Take and write messages until stop is set, then drain what DDS still holds (until
+        DRAIN_QUIET s without a message, at most DRAIN_MAX s)."""
+        waiter, handlers, t_stop = None, [], None
+        while True:
+            if len(handlers) != len(self.handlers):  # discovery subscribed to a new topic
+                with self.lock:
+                    handlers = list(self.handlers)
+                if waiter is not None:
+                    waiter.destroy()
+                waiter = ReadyWaiter(self, subscriptions=[sub for sub, _ in handlers])
+            if stop.is_set() and t_stop is None:
+                t_stop = self.last_message = time.monotonic()
+            if t_stop is not None and (time.monotonic() - self.last_message >= DRAIN_QUIET
+                                       or time.monotonic() - t_stop >= DRAIN_MAX):
+                break
+            if handlers:
+                self.take_ready(waiter, handlers, 0.05)
+            else:
+                stop.wait(0.05)
+        if waiter is not None:
+            waiter.destroy()
 
     def _starts_with_header(self, msgtype: str) -> bool:
         fields = self.writer.typestore.fielddefs[msgtype][1]
         return bool(fields) and fields[0][0] == "header" and \
             fields[0][1][1] == "std_msgs/msg/Header"
 
+    def _on_clock(self, data: bytes) -> None:
+        """A /clock message (rosgraph_msgs/Clock: a builtin_interfaces/Time first)."""
+        self.sim_now_ns = max(self.sim_now_ns, cdr_stamp_ns(data))
+
+    def receipt_ns(self) -> int:
+        """The log time of a message taken now: the last /clock taken before it (sim time), or
+        the ROS clock."""
+        return self.sim_now_ns if self.sim_time else self.get_clock().now().nanoseconds
+
     def _callback(self, topic: str, stamped: bool):
+        """The writer of one topic's raw messages: log time from the header stamp or receipt."""
         write = self.writer.write_cdr
-        clock = self.get_clock()
 
         def on_message(data: bytes) -> None:
-            if stamped and len(data) >= 12:
-                # CDR: 4-byte encapsulation, then Header.stamp = int32 sec, uint32 nanosec
-                sec, nsec = struct.unpack_from("<iI" if data[1] else ">iI", data, 4)
-                t = sec * 1_000_000_000 + nsec
-                if t <= 0:  # an unstamped message: its receipt time
-                    t = clock.now().nanoseconds
-            else:
-                t = clock.now().nanoseconds
-            write(topic, t, data)
-            self.last_message = time.monotonic()
+            t = cdr_stamp_ns(data) if stamped else 0
+            write(topic, t if t > 0 else self.receipt_ns(), data)  # 0: an unstamped message
         return on_message
 
     def _on_lost(self, topic: str):
@@ -132,14 +234,16 @@ class BagRecorder(Node):
         return on_lost
 
     def close(self) -> None:
-        self.writer.set_custom_data("escher.lost_messages", json.dumps(self.lost, sort_keys=True))
-        self.writer.close()
+        with self.lock:
+            self.writer.set_custom_data("escher.lost_messages", json.dumps(self.lost, sort_keys=True))
+            self.writer.close()
         counts = ", ".join(f"{t}: {n}" for t, n in sorted(self.writer.counts.items()))
         self.get_logger().info(f"closed {self.writer.path} ({counts or 'no messages'}; "
                                f"lost: {sum(self.lost.values())})")
 
 
 def main(argv: list[str] | None = None) -> int:
+    use_escher_profile()
     rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
     stop = stop_on_signals()
     try:
@@ -150,16 +254,20 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     executor = SingleThreadedExecutor()
     executor.add_node(node)
-    try:
-        while not stop.is_set():
+    spinning = threading.Event()
+    spinning.set()
+
+    def spin() -> None:
+        while spinning.is_set() and rclpy.ok():
             executor.spin_once(timeout_sec=0.1)
-        # drain: take what DDS already holds, until quiet
-        t_stop = time.monotonic()
-        node.last_message = t_stop
-        while (time.monotonic() - node.last_message < DRAIN_QUIET
-               and time.monotonic() - t_stop < DRAIN_MAX):
-            executor.spin_once(timeout_sec=0.05)
+
+    spinner = threading.Thread(target=spin, name="executor", daemon=True)
+    spinner.start()
+    try:
+        node.intake(stop)
     finally:
+        spinning.clear()
+        spinner.join(2.0)
         node.close()
         executor.remove_node(node)
         node.destroy_node()
