@@ -7,8 +7,10 @@ Real files, real processes killed with a real SIGKILL, the real recorder over re
 - a killed writer's file gives back exactly the messages of its complete chunks, at least all
   it had flushed before the kill, in order, and `escher bag info` / `estimate` say so in one line;
 - the recorder taking every topic of the demo for RECORD_SECONDS (default 10 s; the acceptance
-  run is 60 s: ESCHER_BAG_DURABLE_SECONDS=60) loses no message, stays under RECORDER_RSS_MB,
-  and SIGKILLed after half of it leaves all but at most KILL_LOSS_S of it readable.
+  run is 60 s: ESCHER_BAG_DURABLE_SECONDS=60) loses no message, stays under RECORDER_RSS_MB
+  (about 100 MB: rclpy, the type store, DDS histories; its own buffers are one 1 MB chunk) and
+  grows by less than RECORDER_GROWTH_MB, and SIGKILLed after half of it leaves at least
+  READABLE_FRACTION of that half readable (the issue: at least 25 s of 30 s).
 This file is also the helper program of those tests: `python test_bag_durable.py write|copy ...`.
 """
 from __future__ import annotations
@@ -29,10 +31,10 @@ SAMPLE = REPO / "bags" / "escher_k2_estimate.mcap"
 SAMPLE_MU_S = 0.39573656170330224   # `escher bag estimate` of the shipped sample
 ESCHER = [sys.executable, "-m", "escher_bringup.cli", "bag"]
 MEMORY_BOUND_MB = 16.0
-RECORDER_RSS_MB = 200.0             # peak RSS of the recorder process (about 100 MB at rest)
+RECORDER_RSS_MB = 160.0             # peak RSS of the recorder process
 RECORDER_GROWTH_MB = 25.0           # RSS growth after the first 5 s of recording
 RECORD_SECONDS = float(os.environ.get("ESCHER_BAG_DURABLE_SECONDS", "10"))
-KILL_LOSS_S = 5.0                   # the issue's bound: a SIGKILL after 30 s leaves >= 25 s
+READABLE_FRACTION = 25.0 / 30.0     # of the recording before a SIGKILL
 
 
 def helper(*args: str) -> list[str]:
@@ -275,8 +277,8 @@ def test_recorder_takes_every_demo_topic_at_1khz_in_bounded_memory_and_survives_
     assert complete["rss"]["peak_hwm_mb"] < RECORDER_RSS_MB
     assert complete["rss"]["growth_after_5s_mb"] < RECORDER_GROWTH_MB
     assert killed["joint_states_contiguous"]
-    assert killed["joint_states_seconds"] >= killed["killed_after_s"] - KILL_LOSS_S
-    assert killed["truncated"]["seconds"] >= killed["killed_after_s"] - KILL_LOSS_S
+    assert killed["joint_states_seconds"] >= READABLE_FRACTION * killed["killed_after_s"]
+    assert killed["truncated"]["seconds"] >= READABLE_FRACTION * killed["killed_after_s"]
     assert killed["bag_info_exit"] == 1 and "truncated" in killed["bag_info_stderr"]
 
 

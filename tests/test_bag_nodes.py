@@ -172,7 +172,9 @@ def info_custom(bag: Path) -> dict:
 
 @pytest.mark.parametrize("depth", [10, 5000])
 def test_recorder_stalled_one_second_reports_or_recovers(tmp_path, depth):
-    """The recorder process is stopped (SIGSTOP) for 1 s in the middle of a 6 s 1 kHz stream.
+    """The recorder process is stopped (SIGSTOP) for 1 s in the middle of a 6 s 1 kHz stream,
+    from a publisher with Fast DDS's default transport (a 512 KB shared-memory segment; the
+    escher nodes' 8 MB, config/fastdds.xml, would hold the whole stall).
     With the publisher's keep-last 10 the samples DDS could not deliver are lost, and the recorder
     counts every one of them (DDS message_lost event): recorded + lost == published. With a
     keep-last 5000 publisher, reliable repair recovers all of them."""
@@ -181,7 +183,8 @@ def test_recorder_stalled_one_second_reports_or_recovers(tmp_path, depth):
     domain = 56 if depth == 10 else 57
     rec_log, pub_log = tmp_path / "rec.log", tmp_path / "pub.log"
     rec = start(recorder(bag, ["/joint_states"]), domain, rec_log)
-    pub = start(helper("publish", str(n), str(RATE), str(depth)), domain, pub_log)
+    pub = start(helper("publish", str(n), str(RATE), str(depth), "--default-transport"), domain,
+                pub_log)
     try:
         wait_for_line(rec_log, "recording /joint_states", rec)
         time.sleep(2.5)
@@ -317,16 +320,21 @@ def test_player_bad_bag_is_a_clear_error(tmp_path):
 
 # ---------------------------------------------------------------- helper processes
 
-def _publish(n: int, rate: float, depth: int = 10, sim_clock: bool = False) -> None:
+def _publish(n: int, rate: float, depth: int = 10, sim_clock: bool = False,
+             escher_transport: bool = True) -> None:
     """A latched MotionState, then n JointStates at `rate` Hz (reliable, keep-last depth, the
     comms manager's sensor QoS by default) once the recorder subscribed. sim_clock: publish
-    /clock = 1000 s + i / rate before message i and stamp the message with it (a lockstep sim)."""
+    /clock = 1000 s + i / rate before message i and stamp the message with it (a lockstep sim).
+    escher_transport: the escher nodes' DDS profile (escher_ros.transport), else Fast DDS's."""
     import rclpy
     from rclpy.duration import Duration
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from escher_interfaces.msg import MotionState
+    from escher_ros.transport import use_escher_profile
     from sensor_msgs.msg import JointState
 
+    if escher_transport:
+        use_escher_profile()   # the DDS transport of the escher nodes it stands in for
     rclpy.init()
     node = rclpy.create_node("bag_test_publisher")
     latched = node.create_publisher(MotionState, "/motion_manager/state", QoSProfile(
@@ -428,7 +436,7 @@ def _listen(expected: int) -> None:
 if __name__ == "__main__":
     if sys.argv[1] == "publish":
         _publish(int(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]) if len(sys.argv) > 4 else 10,
-                 "--sim-clock" in sys.argv)
+                 "--sim-clock" in sys.argv, "--default-transport" not in sys.argv)
     elif sys.argv[1] == "listen":
         _listen(int(sys.argv[2]))
     else:

@@ -15,11 +15,12 @@ Parameters
   (deterministic in lockstep: the sim tick the message belongs to), receipt time for the others
   and for messages with a zero stamp.
 
-Messages are taken as raw CDR and written unchanged: no re-encoding. They are taken by the main
-thread with an rcl wait set and `take()` (escher_ros.intake), not by an executor callback each:
-at all the demo's topics (14 at 1 kHz) an executor's cost per callback would keep the recorder
-behind (tools/bag_durability.py). The executor, on its own thread, runs discovery, the flush of
-a quiet bag and the subscriptions' QoS events. The publishers' offered QoS are
+Messages are taken as raw CDR and written unchanged: no re-encoding. They are taken in batches
+with an rcl wait set and `take()` (escher_ros.intake), not by an executor callback each: at the
+demo's topics (7 at 1 kHz, 8 more at 100 Hz and 50 Hz) an executor's cost per callback would keep
+the recorder behind (tools/bag_durability.py). Between batches the same thread gives the executor
+a turn: discovery, the flush of a quiet bag, the subscriptions' QoS events, parameters. The
+publishers' offered QoS are
 stored per topic. Messages that DDS reports lost (the subscription's message_lost event, e.g. a
 sample a keep-last publisher dropped before it could be repaired) are counted, logged and stored
 in the bag's custom_data `escher.lost_messages` (JSON {topic: count}). SIGINT and SIGTERM: take
@@ -52,7 +53,7 @@ from rosgraph_msgs.msg import Clock as RosClock
 from escher_core import topics
 from escher_core.bag import BagError, BagWriter, record_qos
 from escher_bringup.bag_ros import message_class, stop_on_signals, to_bag_qos, to_rclpy_qos
-from escher_ros.intake import ReadyWaiter, take, taken_by_intake
+from escher_ros.intake import ReadyWaiter, taken_by_intake
 from escher_ros.transport import use_escher_profile
 
 DEFAULT_TOPICS = [
@@ -64,6 +65,9 @@ DEFAULT_TOPICS = [
 LOG_TIMES = ("receive", "header")
 DRAIN_QUIET = 0.3   # s without a message before the bag is closed after a stop signal
 DRAIN_MAX = 5.0     # s at most spent draining
+BATCH_PERIOD = 0.02      # s: the intake wakes at most this often (a wait costs ~0.1 ms)
+SERVICE_PERIOD = 0.1     # s between two executor turns (a turn costs ~1 ms of Python)
+SERVICE_CALLBACKS = 3    # callbacks an executor turn runs at most
 CLOCK_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT)  # matches any /clock
 
 
@@ -105,7 +109,6 @@ class BagRecorder(Node):
         if self.depth < 1:
             raise BagError(f"parameter depth must be >= 1, got {self.depth}")
         self.writer = BagWriter(self.output)
-        self.lock = threading.Lock()   # the writer: intake (main thread) and executor callbacks
         self.group = EventsOnly()
         self.subscriptions_by_topic: dict[str, object] = {}
         self.handlers: list[tuple] = []   # (subscription, writer of its raw messages), in turn
@@ -138,8 +141,7 @@ class BagRecorder(Node):
             try:
                 cls = message_class(msgtype)
                 offered = [to_bag_qos(p.qos_profile) for p in publishers]
-                with self.lock:
-                    self.writer.add_topic(topic, msgtype, offered)
+                self.writer.add_topic(topic, msgtype, offered)
             except (ValueError, BagError) as err:
                 self.get_logger().error(f"not recording {topic}: {err}")
                 self.skipped.add(topic)
@@ -149,15 +151,13 @@ class BagRecorder(Node):
             stamped = self.log_time == "header" and self._starts_with_header(msgtype)
             sub = self.create_subscription(cls, topic, taken_by_intake, qos, raw=True,
                                            event_callbacks=events, callback_group=self.group)
-            with self.lock:
-                self.subscriptions_by_topic[topic] = sub
-                self.handlers.append((sub, self._callback(topic, stamped)))
+            self.subscriptions_by_topic[topic] = sub
+            self.handlers.append((sub, self._callback(topic, stamped)))
             self.get_logger().info(f"recording {topic} [{msgtype}]")
 
     def flush_if_due(self) -> None:
         """Chunks on disk at least every flush period (BagWriter), also while no message arrives."""
-        with self.lock:
-            self.writer.flush_if_due()
+        self.writer.flush_if_due()
 
     def take_ready(self, waiter: ReadyWaiter, handlers: list, timeout: float) -> int:
         """Wait up to timeout s for messages, then take and write every queued one (the topics
@@ -167,27 +167,33 @@ class BagRecorder(Node):
             return 0
         written = 0
         pending = list(handlers)
-        with self.lock:
-            while pending:
-                for item in list(pending):
-                    data = take(item[0], raw=True)
-                    if data is None:
-                        pending.remove(item)
-                        continue
-                    item[1](data)
-                    written += 1
+        while pending:
+            for item in list(pending):
+                sub, write = item
+                with sub.handle:
+                    taken = sub.handle.take_message(sub.msg_type, True)
+                if taken is None:
+                    pending.remove(item)
+                    continue
+                write(taken[0])
+                written += 1
         if written:
             self.last_message = time.monotonic()
         return written
 
-    def intake(self, stop: threading.Event) -> None:
+    def intake(self, stop: threading.Event, executor) -> None:
         """Take and write messages until stop is set, then drain what DDS still holds (until
-        DRAIN_QUIET s without a message, at most DRAIN_MAX s)."""
-        waiter, handlers, t_stop = None, [], None
+        DRAIN_QUIET s without a message, at most DRAIN_MAX s). Every SERVICE_PERIOD s the
+        executor runs what is ready (discovery, QoS events, parameter services); the intake
+        wakes at most every BATCH_PERIOD s, so that a wake-up takes many messages at once."""
+        waiter, handlers, t_stop, serviced = None, [], None, 0.0
         while True:
+            if time.monotonic() - serviced >= SERVICE_PERIOD:
+                for _ in range(SERVICE_CALLBACKS):
+                    executor.spin_once(timeout_sec=0.0)
+                serviced = time.monotonic()
             if len(handlers) != len(self.handlers):  # discovery subscribed to a new topic
-                with self.lock:
-                    handlers = list(self.handlers)
+                handlers = list(self.handlers)
                 if waiter is not None:
                     waiter.destroy()
                 waiter = ReadyWaiter(self, subscriptions=[sub for sub, _ in handlers])
@@ -196,10 +202,12 @@ class BagRecorder(Node):
             if t_stop is not None and (time.monotonic() - self.last_message >= DRAIN_QUIET
                                        or time.monotonic() - t_stop >= DRAIN_MAX):
                 break
+            woke = time.monotonic()
             if handlers:
-                self.take_ready(waiter, handlers, 0.05)
-            else:
-                stop.wait(0.05)
+                self.take_ready(waiter, handlers, SERVICE_PERIOD)
+            rest = BATCH_PERIOD - (time.monotonic() - woke)
+            if rest > 0:
+                stop.wait(rest)
         if waiter is not None:
             waiter.destroy()
 
@@ -234,9 +242,8 @@ class BagRecorder(Node):
         return on_lost
 
     def close(self) -> None:
-        with self.lock:
-            self.writer.set_custom_data("escher.lost_messages", json.dumps(self.lost, sort_keys=True))
-            self.writer.close()
+        self.writer.set_custom_data("escher.lost_messages", json.dumps(self.lost, sort_keys=True))
+        self.writer.close()
         counts = ", ".join(f"{t}: {n}" for t, n in sorted(self.writer.counts.items()))
         self.get_logger().info(f"closed {self.writer.path} ({counts or 'no messages'}; "
                                f"lost: {sum(self.lost.values())})")
@@ -254,20 +261,9 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     executor = SingleThreadedExecutor()
     executor.add_node(node)
-    spinning = threading.Event()
-    spinning.set()
-
-    def spin() -> None:
-        while spinning.is_set() and rclpy.ok():
-            executor.spin_once(timeout_sec=0.1)
-
-    spinner = threading.Thread(target=spin, name="executor", daemon=True)
-    spinner.start()
     try:
-        node.intake(stop)
+        node.intake(stop, executor)
     finally:
-        spinning.clear()
-        spinner.join(2.0)
         node.close()
         executor.remove_node(node)
         node.destroy_node()
