@@ -2,7 +2,7 @@
 recorder's memory stays bounded, and a recorder killed with SIGKILL leaves a readable bag.
 
     netns-run .venv/bin/python tools/bag_durability.py [--seconds 60] [--kill-after 30] \
-        [--ground-truth-rate 1000] [--comms-manager] [--domain 77] [--work DIR] [--json]
+        [--ground-truth-rate 100] [--comms-manager] [--domain 77] [--work DIR] [--json]
 
 Real processes over real DDS, two runs:
 1. complete: `bag_recorder` with its default topics (every topic of the demo), sim time and header
@@ -268,7 +268,8 @@ def main() -> int:
     ap.add_argument("--seconds", type=float, default=60.0, help="length of the complete run (s)")
     ap.add_argument("--kill-after", type=float, default=30.0,
                     help="s of recording before the SIGKILL (0: no kill run)")
-    ap.add_argument("--ground-truth-rate", type=float, default=1000.0, help="Hz (demo: 100)")
+    ap.add_argument("--ground-truth-rate", type=float, default=100.0,
+                    help="Hz (the demo: 100; 1000 puts every topic at 1 kHz)")
     ap.add_argument("--comms-manager", action="store_true",
                     help="the real comms manager (real time) instead of the sensors stand-in")
     ap.add_argument("--domain", type=int, default=77)
