@@ -24,7 +24,7 @@ from rclpy.duration import Duration
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from escher_core import paths, topics
-from escher_core.model.names import FEET, HANDS
+from escher_core.model.names import ANKLE_FT_FRAMES, BASE_FRAME, FEET, HANDS, IMU_FRAME, WORLD_FRAME
 from escher_ros.transport import use_escher_profile
 
 RATE = 1000.0           # Hz: sensors, effort commands, controller status
@@ -55,14 +55,15 @@ def sensor_streams(node, gt_every: int) -> list[tuple]:
     n = len(joints)
     pub = lambda cls, name: node.create_publisher(cls, topics.absolute(name), SENSOR_QOS)  # noqa: E731
     streams = [
-        (pub(Odometry, topics.ODOMETRY), Odometry(header=Header(frame_id="world"),
-                                                  child_frame_id="pelvis"), 1, True),
-        (pub(Imu, topics.IMU), Imu(header=Header(frame_id="pelvis_imu")), 1, True),
+        (pub(Odometry, topics.ODOMETRY), Odometry(header=Header(frame_id=WORLD_FRAME),
+                                                  child_frame_id=BASE_FRAME), 1, True),
+        (pub(Imu, topics.IMU), Imu(header=Header(frame_id=IMU_FRAME)), 1, True),
         (pub(JointState, topics.JOINT_STATES),
          JointState(name=joints, position=[0.1] * n, velocity=[0.2] * n, effort=[0.3] * n), 1, True),
     ]
     for foot, name in topics.ANKLE_FT.items():
-        streams.append((pub(WrenchStamped, name), WrenchStamped(header=Header(frame_id=foot)), 1, True))
+        streams.append((pub(WrenchStamped, name),
+                        WrenchStamped(header=Header(frame_id=ANKLE_FT_FRAMES[foot])), 1, True))
     for hand in HANDS:
         streams += [
             (pub(WrenchStamped, topics.ground_truth_hand(hand, "wrench")), WrenchStamped(), gt_every, True),

@@ -18,6 +18,7 @@ from rosbags.serde import SerdeError
 
 from escher_core.bag import ros2_profile
 from escher_core.bag.errors import BagError
+from escher_core.bag.legacy import Upgrader
 from escher_core.bag.mcap_file import READ_ERRORS, McapFile, Truncation
 from escher_core.bag.typestore import escher_typestore, is_base_type, types_from_schema
 
@@ -137,6 +138,7 @@ class BagReader:
                     raise BagError(f"bag {self.path}: the schema of {schema.name} (topic "
                                    f"{channel.topic}) cannot be parsed: {err}") from None
         self.typestore = escher_typestore(bag_types)
+        self.upgrader = Upgrader(self.typestore, escher_typestore())   # older wires read as today's
         missing = sorted({c.msgtype for c in self._by_topic.values()} - set(self.typestore.fielddefs))
         if missing:
             raise BagError(f"bag {self.path}: no definition of {', '.join(missing)} (no schema "
@@ -204,7 +206,8 @@ class BagReader:
         """(topic, log time ns, message) in log-time order.
 
         topics: names or fnmatch patterns (None = all); start_ns <= t < stop_ns;
-        raw=True yields the CDR bytes instead of a deserialized rosbags message object.
+        raw=True yields the CDR bytes instead of a deserialized rosbags message object. Messages
+        of an older wire come as today's (escher_core.bag.legacy), deserialized or as bytes.
         """
         chosen = self._select(topics)
         if not chosen:
@@ -222,10 +225,15 @@ class BagReader:
                 raise BagError(f"bag {self.path}: corrupted: {type(err).__name__}: {err}") from None
             topic, stamp = channel.topic, message.log_time
             if raw:
-                yield topic, stamp, message.data
+                try:
+                    yield topic, stamp, self.upgrader.cdr(types[topic], message.data)
+                except (SerdeError, *READ_ERRORS) as err:
+                    raise BagError(f"bag {self.path}: message {index} (topic {topic}, t = {stamp} ns) "
+                                   f"cannot be read as today's {types[topic]}: {err}") from None
             else:
                 try:
-                    msg = self.typestore.deserialize_cdr(message.data, types[topic])
+                    msg = self.upgrader.message(
+                        types[topic], self.typestore.deserialize_cdr(message.data, types[topic]))
                 except (SerdeError, *READ_ERRORS) as err:
                     raise BagError(f"bag {self.path}: corrupted: message {index} (topic "
                                    f"{topic}, t = {stamp} ns) cannot be decoded as "
