@@ -1,10 +1,11 @@
-"""ESCHER's model: the vocabulary (`names`: contacts, sides, frames, joint groups) and the
-Pinocchio model (free-flyer base) shared by controller, estimator and motion manager.
+"""The robot description: the vocabulary (`names`: contacts, sides, frames, joint groups), the
+named postures (`postures`) and the Pinocchio model of ESCHER (free-flyer base) shared by the
+controller, the estimators and the motion manager.
 
 `RobotModel` is imported on first use, so that `from escher_core.model import names` does not
 load Pinocchio.
 """
-_LAZY = ("CONTACT_FRAMES", "ContactGeometry", "RobotModel")
+_LAZY = ("ContactGeometry", "RobotModel")
 
 __all__ = list(_LAZY)
 
