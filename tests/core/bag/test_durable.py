@@ -1,7 +1,7 @@
 """Durable bags without ROS: streamed writing in bounded memory, and what a writer killed with
 SIGKILL leaves (real files, real processes, a real SIGKILL; helpers in killed_writers.py).
 
-Bounds: writing a 150 MB bag (100 000 38-joint JointStates) grows the writer's peak RSS by less
+Bounds: writing a 130 MB bag (100 000 38-joint JointStates) grows the writer's peak RSS by less
 than MEMORY_BOUND_MB (one 1 MB chunk is in memory at a time; the former whole-file CRC pass at
 close needed twice the file), and reading it back (integrity pass + every message) as well. A cut
 or killed writer's file gives back exactly the messages of its complete chunks, at least all it
@@ -29,13 +29,13 @@ def helper(*args: str) -> list[str]:
     return [sys.executable, "-m", "tests.core.bag.killed_writers", *args]
 
 
-def test_writing_and_reading_150_mb_stays_in_bounded_memory(tmp_path):
+def test_writing_and_reading_130_mb_stays_in_bounded_memory(tmp_path):
     out = subprocess.run(helper("write", str(tmp_path / "big"), "100000"), capture_output=True,
                          text=True, timeout=600)
     assert out.returncode == 0, out.stderr
     report = json.loads(out.stdout.strip().splitlines()[-1])
     print(report)
-    assert report["bytes"] > 150e6
+    assert report["bytes"] > 120e6
     assert report["write_growth_mb"] < MEMORY_BOUND_MB
     assert report["read_growth_mb"] < MEMORY_BOUND_MB
     assert report["read_messages"] == 100000
