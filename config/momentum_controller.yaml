@@ -1,51 +1,259 @@
-# Momentum controller (thesis eq. 3.2-3.13, 4.1-4.5): weights, gains, limits and QP settings.
-# Nested keys become dotted ROS parameter names (e.g. weights.contact).
+# Momentum controller (thesis eq. 3.2-3.13, 4.1-4.5): the one definition of its parameters
+# (generate_parameter_library format, escher_core/params.py; groups make dotted names:
+# friction.right_hand, weights.contact). SI units: s, N, m, rad; weights are per squared residual
+# of their task (acceleration units, m/s^2 or rad/s^2, unless said). Every parameter can be changed
+# at run time through the parameter services; the controller uses it from the next tick.
 momentum_controller:
-  ros__parameters:
-    control_rate: 1000.0          # Hz, one QP per joint-state message
-    settle_time: 1.0              # s of joint hold (sim time) before the controller takes over (no motion manager)
-    settle_wall_time: 5.0         # s of wall time after start at least (lets a latched contact set arrive first)
-    posture: nominal_stance       # posture-task reference (escher_core.model.postures)
-    friction:                     # mu per contact (inner pyramid)
-      left_foot: 0.8
-      right_foot: 0.8
-      left_hand: 0.2
-      right_hand: 0.2
-    dcm:
-      omega: 0.0                  # 1/s, DCM natural frequency; 0 = sqrt(g / CoM height at handover)
-      k_xi: 4.0                   # 1/s, DCM error feedback (eq. 3.5 with the VRP as control)
-      k_xi_z: 6.0                 # 1/s, same for the vertical axis
-      com_ramp_time: 3.0          # s, duration of a commanded CoM shift (smooth minimum-jerk)
-    weights:                      # soft priorities (eq. 3.9), acceleration units (m/s^2, rad/s^2)
-      momentum_linear: 10.0
-      momentum_angular: 0.1
-      pelvis_orientation: 10.0
-      contact: 1000.0             # contact points not accelerating
-      hand_wrench: 1.0            # per N^2, when a setpoint is active
-      hand_torque: 0.01           # moment part of the hand wrench setpoint
-      posture: 1.0                # arms, hands, torso, head
-      posture_legs: 0.0001        # legs (they serve the momentum task: CoM and pelvis set them)
-      lambda_qdd: 0.0001
-      lambda_rho: 0.000001
-    gains:
-      pelvis_kp: 100.0
-      pelvis_kd: 20.0
-      angular_momentum_kd: 2.0    # 1/s
-      posture_kp: 100.0
-      posture_kd: 20.0
-      contact_kd: 20.0            # 1/s, damps residual contact velocity
-    limits:
-      hand_max_force: 150.0       # N, total force of one hand (sum of its rho)
-      foot_max_force: 2000.0      # N, total force of one foot
-      joint_horizon: 0.1          # s, T of eq. 3.11
-      qdd_max: 1000.0             # rad/s^2, bound on every joint acceleration
-    qp:
-      eps_abs: 0.00001
-      eps_rel: 0.00001
-      max_iter: 4000
-      polish: false
-      max_violation: 0.05         # largest accepted constraint residual of a solution (N, N m; 1e-4 of the weight)
-    fallback:
-      hold_ticks: 50              # ticks the previous command is repeated before joint PD
-      kp: 300.0
-      kd: 10.0
+  use_sim_time:
+    type: bool
+    default_value: false
+    description: "the controller times each tick by its joint state's stamp (sim time) and needs no /clock; true puts its own ROS time (logs) on /clock"
+  control_rate:
+    type: double
+    default_value: 1000.0
+    description: "Hz, the rate of the joint states it answers (one QP per joint-state message)"
+    validation:
+      gt<>: [0.0]
+  settle_time:
+    type: double
+    default_value: 1.0
+    description: "s of joint hold (sim time) after the first joint state before the controller takes over (no motion manager)"
+    validation:
+      gt_eq<>: [0.0]
+  settle_wall_time:
+    type: double
+    default_value: 5.0
+    description: "s of wall time after start at least before that takeover (lets a latched contact set arrive first)"
+    validation:
+      gt_eq<>: [0.0]
+  posture:
+    type: string
+    default_value: nominal_stance
+    description: "the posture task's reference: a posture name of escher_core.model.postures (nominal_stance, hand_on_box, ...)"
+    validation:
+      not_empty<>: []
+  friction:
+    left_foot:
+      type: double
+      default_value: 0.8
+      description: "mu of the left sole (inner friction pyramid)"
+      validation:
+        gt_eq<>: [0.0]
+        lt<>: [10.0]
+    right_foot:
+      type: double
+      default_value: 0.8
+      description: "mu of the right sole (inner friction pyramid)"
+      validation:
+        gt_eq<>: [0.0]
+        lt<>: [10.0]
+    left_hand:
+      type: double
+      default_value: 0.2
+      description: "mu of the left palm pad (inner friction pyramid); the friction estimator sets it"
+      validation:
+        gt_eq<>: [0.0]
+        lt<>: [10.0]
+    right_hand:
+      type: double
+      default_value: 0.2
+      description: "mu of the right palm pad (inner friction pyramid); the friction estimator sets it"
+      validation:
+        gt_eq<>: [0.0]
+        lt<>: [10.0]
+  dcm:
+    omega:
+      type: double
+      default_value: 0.0
+      description: "1/s, the DCM natural frequency; 0 = sqrt(g / CoM height above the feet) at takeover"
+      validation:
+        gt_eq<>: [0.0]
+    k_xi:
+      type: double
+      default_value: 4.0
+      description: "1/s, horizontal DCM error feedback (eq. 3.5, the VRP as control)"
+      validation:
+        gt_eq<>: [0.0]
+    k_xi_z:
+      type: double
+      default_value: 6.0
+      description: "1/s, vertical DCM error feedback"
+      validation:
+        gt_eq<>: [0.0]
+    com_ramp_time:
+      type: double
+      default_value: 3.0
+      description: "s, duration of a commanded CoM shift (minimum jerk)"
+      validation:
+        gt<>: [0.0]
+  weights:
+    momentum_linear:
+      type: double
+      default_value: 10.0
+      description: "linear momentum task (the DCM, eq. 3.9), per (m/s^2)^2 of the CoM acceleration"
+      validation:
+        gt_eq<>: [0.0]
+    momentum_angular:
+      type: double
+      default_value: 0.1
+      description: "angular momentum damping task, per (N m / kg)^2 (the rate of change of k over the mass)"
+      validation:
+        gt_eq<>: [0.0]
+    pelvis_orientation:
+      type: double
+      default_value: 10.0
+      description: "pelvis orientation task, per (rad/s^2)^2"
+      validation:
+        gt_eq<>: [0.0]
+    contact:
+      type: double
+      default_value: 1000.0
+      description: "loaded contact points not accelerating, per (m/s^2)^2"
+      validation:
+        gt_eq<>: [0.0]
+    hand_wrench:
+      type: double
+      default_value: 1.0
+      description: "hand force setpoint, per N^2, while a setpoint is active"
+      validation:
+        gt_eq<>: [0.0]
+    hand_torque:
+      type: double
+      default_value: 0.01
+      description: "moment part of the hand wrench setpoint, per (N m)^2"
+      validation:
+        gt_eq<>: [0.0]
+    posture:
+      type: double
+      default_value: 1.0
+      description: "posture task of the arms, hands, torso and head, per (rad/s^2)^2"
+      validation:
+        gt_eq<>: [0.0]
+    posture_legs:
+      type: double
+      default_value: 0.0001
+      description: "posture task of the legs, per (rad/s^2)^2 (they serve the momentum task: CoM and pelvis set them)"
+      validation:
+        gt_eq<>: [0.0]
+    lambda_qdd:
+      type: double
+      default_value: 0.0001
+      description: "regularization of the joint accelerations, per (rad/s^2)^2"
+      validation:
+        gt_eq<>: [0.0]
+    lambda_rho:
+      type: double
+      default_value: 0.000001
+      description: "regularization of the friction-pyramid force coefficients rho, per N^2"
+      validation:
+        gt_eq<>: [0.0]
+  gains:
+    pelvis_kp:
+      type: double
+      default_value: 100.0
+      description: "1/s^2, pelvis orientation stiffness"
+      validation:
+        gt_eq<>: [0.0]
+    pelvis_kd:
+      type: double
+      default_value: 20.0
+      description: "1/s, pelvis orientation damping"
+      validation:
+        gt_eq<>: [0.0]
+    angular_momentum_kd:
+      type: double
+      default_value: 2.0
+      description: "1/s, centroidal angular momentum damping"
+      validation:
+        gt_eq<>: [0.0]
+    posture_kp:
+      type: double
+      default_value: 100.0
+      description: "1/s^2, posture task stiffness"
+      validation:
+        gt_eq<>: [0.0]
+    posture_kd:
+      type: double
+      default_value: 20.0
+      description: "1/s, posture task damping"
+      validation:
+        gt_eq<>: [0.0]
+    contact_kd:
+      type: double
+      default_value: 20.0
+      description: "1/s, damping of a loaded contact's residual velocity"
+      validation:
+        gt_eq<>: [0.0]
+  limits:
+    hand_max_force:
+      type: double
+      default_value: 150.0
+      description: "N, total force of one hand (sum of its rho), scaled by its loading weight"
+      validation:
+        gt<>: [0.0]
+    foot_max_force:
+      type: double
+      default_value: 2000.0
+      description: "N, total force of one foot, scaled by its loading weight"
+      validation:
+        gt<>: [0.0]
+    joint_horizon:
+      type: double
+      default_value: 0.1
+      description: "s, T of the joint limit constraint (eq. 3.11)"
+      validation:
+        gt<>: [0.0]
+    qdd_max:
+      type: double
+      default_value: 1000.0
+      description: "rad/s^2, bound on every joint acceleration"
+      validation:
+        gt<>: [0.0]
+  qp:
+    eps_abs:
+      type: double
+      default_value: 0.00001
+      description: "OSQP absolute tolerance"
+      validation:
+        gt<>: [0.0]
+    eps_rel:
+      type: double
+      default_value: 0.00001
+      description: "OSQP relative tolerance"
+      validation:
+        gt<>: [0.0]
+    max_iter:
+      type: int
+      default_value: 4000
+      description: "OSQP iteration limit per tick"
+      validation:
+        gt_eq<>: [1]
+    polish:
+      type: bool
+      default_value: false
+      description: "OSQP solution polishing"
+    max_violation:
+      type: double
+      default_value: 0.05
+      description: "N, N m: largest accepted constraint residual of a solution (1e-4 of the weight); larger is a failed tick"
+      validation:
+        gt<>: [0.0]
+  fallback:
+    hold_ticks:
+      type: int
+      default_value: 50
+      description: "ticks a failed solve repeats the previous command before the joint PD takes over"
+      validation:
+        gt_eq<>: [0]
+    kp:
+      type: double
+      default_value: 300.0
+      description: "N m/rad, joint PD stiffness of the fallback and of joint hold"
+      validation:
+        gt_eq<>: [0.0]
+    kd:
+      type: double
+      default_value: 10.0
+      description: "N m s/rad, joint PD damping of the fallback and of joint hold"
+      validation:
+        gt_eq<>: [0.0]

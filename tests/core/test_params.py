@@ -13,7 +13,7 @@ from escher_core.friction.config import EstimatorConfig
 from escher_core.motion.config import MotionConfig
 from escher_core.params import ParameterSchema, schema
 
-NODES = ("comms_manager", "motion_manager", "friction_estimator", "bag_recorder", "bag_player")
+NODES = ("comms_manager", "momentum_controller", "motion_manager", "friction_estimator", "bag_recorder", "bag_player")
 
 
 @pytest.mark.parametrize("node", NODES)

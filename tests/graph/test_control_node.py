@@ -70,7 +70,13 @@ def test_node_takes_over_stands_rejects_push_and_applies_friction_parameter():
         assert res.results[0].successful, res.results[0].reason
         bad = probe.call(SetParameters, topics.set_parameters(topics.MOMENTUM_CONTROLLER),
                          SetParameters.Request(parameters=[_double_param("friction.left_foot", -1.0)]))
-        assert not bad.results[0].successful and "mu" in bad.results[0].reason
+        assert not bad.results[0].successful
+        assert "friction.left_foot = -1.0 is not accepted: it must be a finite number >= 0.0 and < 10.0" \
+            in bad.results[0].reason
+        crouch = Parameter(name="posture", value=ParameterValue(type=ParameterType.PARAMETER_STRING, string_value="crouch"))
+        bad = probe.call(SetParameters, topics.set_parameters(topics.MOMENTUM_CONTROLLER),
+                         SetParameters.Request(parameters=[crouch]))          # a rule of ControllerConfig
+        assert not bad.results[0].successful and "posture = 'crouch' is not accepted" in bad.results[0].reason
         t_set = t_of(got["status"][-1])
         assert probe.spin_until(lambda: t_of(got["status"][-1]) > t_set + 0.2, 60)
         wall1, sim1 = time.monotonic(), t_of(got["status"][-1])

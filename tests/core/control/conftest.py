@@ -25,7 +25,7 @@ def box_state():
 
 @pytest.fixture
 def config():
-    return ControllerConfig.from_yaml()
+    return ControllerConfig.load()
 
 
 @pytest.fixture

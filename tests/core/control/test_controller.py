@@ -32,7 +32,8 @@ def test_bad_inputs_are_rejected_and_change_nothing(box_state):
     with pytest.raises(ValueError, match="unknown contact"):
         ctrl.set_contact_weights({"nose": 1.0})
     assert ctrl.contact_weights == before
-    with pytest.raises(ValueError, match="mu"):
+    with pytest.raises(ValueError, match=r"friction.right_hand = -0.1 is not accepted: it must be a finite number "
+                                         r">= 0.0 and < 10.0"):
         ctrl.set_friction("right_hand", -0.1)
     assert ctrl.contacts["right_hand"].mu == pytest.approx(0.2)
     with pytest.raises(ValueError, match="unknown hand 'middle'; accepted: left_hand, right_hand"):
@@ -48,10 +49,11 @@ def test_bad_inputs_are_rejected_and_change_nothing(box_state):
     assert ctrl.contacts["right_hand"].task_scale == 1.0
     with pytest.raises(ValueError, match="38 entries"):
         ctrl.set_posture_reference(np.zeros(5))
-    with pytest.raises(ValueError, match="unknown momentum controller parameter"):
+    with pytest.raises(ValueError, match="unknown momentum_controller parameter 'weights.nonsense'; accepted: "):
         ctrl.set_parameter("weights.nonsense", 1.0)
-    with pytest.raises(ValueError, match="float"):
+    with pytest.raises(ValueError, match="weights.contact = 'heavy' is not accepted: it must be a finite number >= 0"):
         ctrl.set_parameter("weights.contact", "heavy")
+    assert ctrl.config.weights.contact == 1000.0
 
 
 def test_the_contact_set_changes_from_tick_to_tick(box_state):

@@ -17,8 +17,10 @@ Subscribed:
 Published:
   comms_manager/effort_commands    sensor_msgs/JointState (name + effort), stamp = the joint state's
   ~/status                         escher_interfaces/ControllerStatus
-Parameters: config/momentum_controller.yaml (all dotted names, e.g. friction.right_hand); every one
-can be changed at run time through the standard parameter services and is used from the next tick.
+Parameters: config/momentum_controller.yaml, its definition file (dotted names, e.g. friction.right_hand;
+use_sim_time defaults to false: the ticks are timed by the joint states' stamps). A bad start value
+exits 2 saying what is accepted; every one can be changed at run time through the standard
+parameter services (a refused value says why in the result) and is used from the next tick.
 
 Handover (escher_core/control/handover.py): with no motion manager, the node stays silent (the
 comms manager holds the joints) for `settle_time` s of sim time after the first joint state (and at
@@ -38,7 +40,6 @@ import rclpy
 from escher_interfaces.msg import ContactSet, ControllerStatus, HandWrenchSetpoint
 from geometry_msgs.msg import PointStamped, Wrench
 from nav_msgs.msg import Odometry
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
@@ -51,6 +52,7 @@ from escher_core.model import names
 from escher_ros.conversions import fill_vector, fill_wrench
 from escher_ros.intake import IntakeThread, TakenByCaller, serialized, take, taken_by_intake
 from escher_ros.node_main import run_node
+from escher_ros.parameters import NodeParameters
 
 RELIABLE = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
 LATCHED = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=2,
@@ -65,12 +67,8 @@ def private(name: str) -> str:
 class MomentumControllerNode(Node):
     def __init__(self) -> None:
         super().__init__(NODE)
-        defaults = ControllerConfig.from_yaml()
-        for name, value in defaults.flat().items():
-            self.declare_parameter(name, value)
-        flat = {name: self.get_parameter(name).value for name in defaults.flat()}
-        self.ctrl = MomentumController(config=ControllerConfig.from_flat(flat))
-        self.add_on_set_parameters_callback(self.on_set_parameters)
+        self.params = NodeParameters(self, on_change=self.on_parameters)
+        self.ctrl = MomentumController(config=ControllerConfig.from_parameters(self.params.values))
         self.names = list(self.ctrl.model.joint_names)
         self.joint_order = messages.JointOrder(self.names)
         self.odom: Odometry | None = None
@@ -110,20 +108,16 @@ class MomentumControllerNode(Node):
         super().destroy_node()
 
     # ------------------------------------------------------------------ parameters
-    def on_set_parameters(self, params) -> SetParametersResult:
-        """Validate every controller parameter first (all or nothing), then apply (next tick)."""
-        known = self.ctrl.config.flat()
-        mine = [p for p in params if p.name in known]      # e.g. use_sim_time is rclpy's own
-        trial = self.ctrl.config.copy()
-        try:
-            for p in mine:
-                trial.set(p.name, p.value)
-        except ValueError as err:
-            return SetParametersResult(successful=False, reason=str(err))
+    def on_parameters(self, changes: dict[str, object]) -> None:
+        """A run-time change, each value checked (escher_ros.parameters): the rules between
+        parameters are checked on the whole new set first (ValueError refuses it all), then the
+        controller takes it under the tick's lock (used from the next tick)."""
+        current = self.ctrl.config.flat()
+        mine = {name: value for name, value in changes.items() if name in current}   # not use_sim_time
+        ControllerConfig.check_rules({**current, **mine})
         with self.lock:
-            for p in mine:
-                self.ctrl.set_parameter(p.name, p.value)
-        return SetParametersResult(successful=True)
+            for name, value in mine.items():
+                self.ctrl.set_parameter(name, value)
 
     # ------------------------------------------------------------------ inputs
     def on_fast_message(self, topic: str, msg) -> None:

@@ -14,9 +14,11 @@ node name, each parameter (nested keys make dotted names, `friction.right_hand`)
 
 Types: bool, int, double (finite), string, string_array, double_array. Validations:
 `gt<>`, `gt_eq<>`, `lt<>`, `lt_eq<>`, `bounds<>` ([lo, hi], inclusive), `one_of<>` ([[values]]),
-`not_empty<>` ([]). A core config object is built from `ParameterSchema.check(values)` (a flat one: a frozen dataclass
-deriving from `FromParameters`; a nested one from `ParameterSchema.nested`); the ROS side
-(escher_ros.parameters) declares the same parameters with these descriptions. No rclpy here.
+`not_empty<>` ([]). A core config object is built from `ParameterSchema.check(values)`: a flat one is a frozen
+dataclass deriving from `FromParameters` (its fields: a chosen set of the node's parameters); a
+nested one derives from `NestedParameters` (every parameter of the file, in its groups, and no
+field written in Python). The ROS side (escher_ros.parameters) declares the same parameters with
+these descriptions. No rclpy here.
 
 Rules that tie several parameters together stay in the core config that uses them.
 """
@@ -33,6 +35,7 @@ import yaml
 
 from escher_core import paths
 
+USE_SIM_TIME = "use_sim_time"   # rclpy's own parameter (the node's clock), in every definition file
 TYPES = ("bool", "int", "double", "string", "string_array", "double_array")
 VALIDATIONS = ("gt<>", "gt_eq<>", "lt<>", "lt_eq<>", "bounds<>", "one_of<>", "not_empty<>")
 
@@ -212,6 +215,72 @@ class FromParameters:
         """The defaults of the definition file with `overrides`; unknown names raise ValueError
         listing the accepted ones."""
         return cls.from_parameters(schema(cls.NODE).check(overrides))
+
+
+class ParameterGroup:
+    """Read-only attributes of one group of parameters: `group.contact` is `weights.contact`."""
+
+    def __init__(self, tree: Mapping, prefix: str = "") -> None:
+        object.__setattr__(self, "_prefix", prefix)
+        for key, value in tree.items():
+            if hasattr(type(self), key):
+                raise ValueError(f"parameter {prefix}{key}: the name is taken by {type(self).__name__}")
+            object.__setattr__(self, key, ParameterGroup(value, f"{prefix}{key}.") if isinstance(value, Mapping)
+                               else value)
+
+    def __setattr__(self, name: str, value) -> None:
+        raise AttributeError(f"parameter {self._prefix}{name} is read-only here; change it with set()")
+
+    def _items(self):
+        for key, value in vars(self).items():
+            if not key.startswith("_"):
+                yield from (value._items() if isinstance(value, ParameterGroup) else [(self._prefix + key, value)])
+
+
+class NestedParameters(ParameterGroup):
+    """Every parameter of node `NODE`'s definition file but use_sim_time, in the file's groups
+    (`cfg.weights.contact`), checked against it on construction and on `set`. A subclass adds
+    the rules between parameters in `check_rules(values)` (ValueError)."""
+
+    NODE: ClassVar[str]
+
+    def __init__(self, values: Mapping[str, object]) -> None:
+        checked = schema(self.NODE).check(values)
+        checked.pop(USE_SIM_TIME, None)
+        self.check_rules(checked)
+        super().__init__(ParameterSchema.nested(checked))
+
+    @classmethod
+    def check_rules(cls, values: Mapping[str, object]) -> None:
+        """Rules between parameters (`values`: every one, checked, by dotted name); none here."""
+
+    @classmethod
+    def load(cls, overrides: Mapping[str, object] | None = None):
+        """The file's defaults with `overrides` (dotted names); an unknown or bad one: ValueError."""
+        return cls(dict(overrides or {}))
+
+    @classmethod
+    def from_parameters(cls, values: Mapping[str, object]):
+        """From a node's checked parameter values (use_sim_time is left out)."""
+        return cls({name: value for name, value in values.items() if name != USE_SIM_TIME})
+
+    def flat(self) -> dict[str, object]:
+        """{dotted name: value} of every parameter."""
+        return dict(self._items())
+
+    def set(self, name: str, value) -> None:
+        """Change one parameter (dotted name), checked like the start values; ValueError (naming
+        it and what is accepted) changes nothing."""
+        values = self.flat()
+        if name not in values:
+            raise ValueError(f"unknown {self.NODE} parameter {name!r}; accepted: {', '.join(values)}")
+        values[name] = schema(self.NODE).specs[name].check(value)
+        self.check_rules(values)
+        *groups, leaf = name.split(".")
+        group = self
+        for g in groups:
+            group = getattr(group, g)
+        object.__setattr__(group, leaf, values[name])
 
 
 @lru_cache(maxsize=None)

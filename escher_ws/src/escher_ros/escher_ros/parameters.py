@@ -5,24 +5,29 @@ config/<node>.yaml with its description and what it accepts (ros2 param describe
 checks the values given at start (-p, --params-file) against the file, and raises ValueError
 naming the first one refused (run_node then exits 2 with that line). A later change through the
 parameter services is checked the same way and refused with the reason; read_only ones cannot
-change. `use_sim_time` takes the file's default unless the command line sets it.
+change; a node that applies changes while it runs passes `on_change`. `use_sim_time` takes the
+file's default unless the command line sets it.
 """
 from __future__ import annotations
+
+from collections.abc import Callable
 
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from escher_core.params import ParameterSchema, schema
-
-USE_SIM_TIME = "use_sim_time"   # rclpy's own parameter, declared by its time source
+from escher_core.params import USE_SIM_TIME, ParameterSchema, schema
 
 
 class NodeParameters:
     """The checked values of a node's parameters: `values[name]` (dotted names, SI units)."""
 
-    def __init__(self, node: Node, parameters: ParameterSchema | None = None) -> None:
+    def __init__(self, node: Node, parameters: ParameterSchema | None = None,
+                 on_change: Callable[[dict[str, object]], None] | None = None) -> None:
+        """on_change(changes): a run-time change, checked, {name: value}, before `values` takes it;
+        a ValueError it raises refuses the change with its message."""
         self.node = node
+        self.on_change = on_change
         self.schema = parameters or schema(node.get_name())
         given = {}
         for name, spec in self.schema.specs.items():
@@ -53,6 +58,11 @@ class NodeParameters:
                 continue          # rclpy's own (qos overrides, ...)
             try:
                 checked[p.name] = spec.check(p.value)
+            except ValueError as err:
+                return SetParametersResult(successful=False, reason=str(err))
+        if self.on_change is not None and checked:
+            try:
+                self.on_change(checked)
             except ValueError as err:
                 return SetParametersResult(successful=False, reason=str(err))
         self.values.update(checked)

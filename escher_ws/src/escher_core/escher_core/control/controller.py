@@ -37,7 +37,7 @@ class MomentumController:
 
     def __init__(self, model: RobotModel | None = None, config: ControllerConfig | None = None):
         self.model = model if model is not None else RobotModel()
-        self.config = config if config is not None else ControllerConfig.from_yaml()
+        self.config = config if config is not None else ControllerConfig.load()
         missing = [c for c in CONTACTS if c not in self.model.contacts]
         if missing:
             raise ValueError(f"robot model lacks contacts {missing}")

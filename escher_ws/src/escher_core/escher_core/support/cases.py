@@ -43,7 +43,7 @@ def escher_geometry() -> dict:
         model.frame_placement(CONTACT_FRAMES[foot("right")])[0]
     half = {c: tuple(float(v) for v in np.abs(model.contacts[c].points[:, :2]).max(axis=0))
             for c in (foot("left"), THESIS_HAND)}
-    friction = ControllerConfig.from_yaml().friction
+    friction = ControllerConfig.load().friction
     return {"foot_half_extents": half[foot("left")], "palm_half_extents": half[THESIS_HAND],
             "sole_spacing": float(abs(sole[1])), "mass": float(model.mass),
             "foot_mu": float(getattr(friction, foot("left")))}
