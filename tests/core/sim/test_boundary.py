@@ -54,13 +54,13 @@ def test_no_sim_import_outside_the_hardware_side():
 
 def test_the_check_sees_the_allowed_imports():
     """Not vacuous: the scan reads the packages and finds the comms manager's and the three-link
-    world's imports of the simulator."""
+    world's imports of the simulator (its PyBullet client and stick-slip contact)."""
     files = python_files()
     assert len(files) > 100
     comms = SRC / "escher_comms" / "escher_comms" / "comms_manager.py"
     three_link = SRC / "escher_core" / "escher_core" / "three_link" / "world.py"
     assert any(_is_sim(m) for m in sim_imports(comms))
-    assert sim_imports(three_link) == ["escher_core.sim.stick_slip"]
+    assert sim_imports(three_link) == ["escher_core.sim.client", "escher_core.sim.stick_slip"]
 
 
 def test_the_parser_finds_every_form_of_import(tmp_path):

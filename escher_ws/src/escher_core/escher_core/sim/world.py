@@ -34,6 +34,7 @@ from escher_core.model.names import (ANKLE_FT_FRAMES, BASE_FRAME, CONTACT_FRAMES
                                      SIDES, check_side, foot, hand)
 from escher_core.rotations import quat_to_matrix
 from escher_core.sim.body import RobotBody
+from escher_core.sim.client import PhysicsClient
 from escher_core.sim.disturbances import Disturbances
 from escher_core.sim.efforts import EffortCheck
 from escher_core.sim.ground_truth import GroundTruth, GroundTruthReader
@@ -51,7 +52,7 @@ class SimState:
     time: float  # s
 
 
-class EscherWorld:
+class EscherWorld(PhysicsClient):
     """The ESCHER humanoid, ground and (per scenario) the box, in one PyBullet client."""
 
     def __init__(self, scenario: str | Path | Scenario = "box", gui: bool = False,
@@ -69,7 +70,7 @@ class EscherWorld:
         self.physics_rate = float(physics_rate)
         self.dt = 1.0 / self.physics_rate
         self.time = 0.0
-        self.client = c = p.connect(p.GUI if gui else p.DIRECT)
+        c = self.connect(gui)
         p.resetSimulation(physicsClientId=c)
         p.setGravity(0.0, 0.0, -9.81, physicsClientId=c)
         p.setTimeStep(self.dt, physicsClientId=c)
@@ -243,15 +244,3 @@ class EscherWorld:
         For tests and plots only: no estimator may use it.
         """
         return self._truth.read(self.time)
-
-    def close(self) -> None:
-        """Disconnect the PyBullet client (the world is unusable afterwards)."""
-        if self.client is not None and p.isConnected(self.client):
-            p.disconnect(self.client)
-        self.client = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()

@@ -16,6 +16,7 @@ import numpy as np
 import pybullet as p
 
 from escher_core.paths import robot_description
+from escher_core.sim.client import PhysicsClient
 from escher_core.sim.stick_slip import StickSlipContact
 from escher_core.three_link.arm_model import GRAVITY, JOINT_NAMES, LINK_LENGTH, TIP_RADIUS
 
@@ -41,7 +42,7 @@ def initial_configuration(wall_x: float = WALL_X, tip_height: float = TIP_HEIGHT
     return np.array([-phi1, -(phi2 - phi1), phi2])
 
 
-class ThreeLinkWorld:
+class ThreeLinkWorld(PhysicsClient):
     """The simulated hardware: `step(tau)` one physics tick with joint torques (N*m); sensors
     `joint_state()`, `base_force()`; `ground_truth()` for tests and plots only."""
 
@@ -50,7 +51,7 @@ class ThreeLinkWorld:
         if not (math.isfinite(physics_rate) and physics_rate > 0):
             raise ValueError(f"physics_rate must be > 0 Hz, got {physics_rate!r}")
         self.dt = 1.0 / physics_rate
-        self.client = c = p.connect(p.DIRECT)
+        c = self.connect()
         try:
             p.setGravity(*GRAVITY, physicsClientId=c)
             p.setTimeStep(self.dt, physicsClientId=c)
@@ -85,7 +86,7 @@ class ThreeLinkWorld:
                                         forces=[0.0] * 3, physicsClientId=c)
             self.contact = StickSlipContact(c, self.arm, self.link_3, self.wall, -1, mu_s, mu_k)
         except Exception:
-            p.disconnect(c)
+            self.close()
             raise
         self.steps = 0
 
@@ -124,14 +125,3 @@ class ThreeLinkWorld:
                 "in_contact": self.contact.in_contact,
                 "tip": np.array(p.getLinkState(self.arm, self.tip_link,
                                                physicsClientId=self.client)[4])}
-
-    def close(self) -> None:
-        if self.client is not None:
-            p.disconnect(self.client)
-            self.client = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
