@@ -2,7 +2,6 @@
 one line on stderr and exit status 1 for a bad bag, never a traceback."""
 from __future__ import annotations
 
-import importlib.util
 import json
 import struct
 import subprocess
@@ -69,21 +68,12 @@ def test_cli_plot_writes_png(tmp_path):
     assert out.returncode == 1 and "nothing to plot" in out.stderr
 
 
-def test_cli_estimate_reports_missing_offline_estimator_or_runs(tmp_path):
+def test_cli_estimate_of_a_bag_without_an_estimation_run_is_one_line(tmp_path):
+    """A bag whose progress messages hold no usable request (step 0): exit 1, one line naming the bag."""
     path = big_bag(tmp_path / "big", n=500)
     out = escher("estimate", "--json", str(path))
-    assert "Traceback" not in out.stderr
-    try:
-        present = importlib.util.find_spec("escher_core.friction.offline") is not None
-    except ModuleNotFoundError:
-        present = False
-    if not present:
-        assert out.returncode == 3
-        assert "offline estimator is not available yet" in out.stderr
-    else:  # once escher_core.friction.offline exists it must give a JSON result (or BagError)
-        assert out.returncode in (0, 1), out.stderr
-        if out.returncode == 0:
-            assert isinstance(json.loads(out.stdout), dict)
+    assert out.returncode == 1 and "Traceback" not in out.stderr and out.stdout == ""
+    assert out.stderr.count("\n") == 1 and str(path / "big.mcap") in out.stderr and "step = 0.0" in out.stderr
 
 
 @pytest.mark.parametrize("path", SAMPLES, ids=lambda p: p.name)

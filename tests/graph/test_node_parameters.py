@@ -25,6 +25,8 @@ SAMPLE = paths.repo_root() / "bags" / "escher_k2_estimate.mcap"
      "weights.contact = -1.0 is not accepted: it must be a finite number >= 0.0"),
     ("escher_control.momentum_controller", ["posture:=crouch"], "posture = 'crouch' is not accepted: it must be one of"),
     ("escher_motion.motion_manager", ["slip_velocity_threshold:=-0.1"], "slip_velocity_threshold = -0.1 is not accepted"),
+    ("escher_motion.motion_manager", ["urdf:=/nonexistent/escher.urdf"],
+     "urdf = '/nonexistent/escher.urdf' is not accepted: robot URDF not found"),
     ("escher_motion.motion_manager", ["initial_behavior:=walk"], "initial_behavior cannot be 'walk'; accepted: stand_prep, idle"),
     ("escher_friction.friction_estimator", ["imu_weight:=1.5"], "imu_weight = 1.5 is not accepted: it must be a finite number in [-1.0, 1.0]"),
     ("escher_friction.friction_estimator", ["imu_weight:=-0.5"], "imu_weight = -0.5 is not accepted: it must be in [0, 1]"),

@@ -19,13 +19,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="escher", description="ESCHER whole-body control and friction estimation")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"escher_bringup.commands.{name}")
-        except ModuleNotFoundError as err:
-            if err.name != f"escher_bringup.commands.{name}":
-                raise
-            continue  # not built yet: the command is simply absent from --help
-        module.register(sub)
+        importlib.import_module(f"escher_bringup.commands.{name}").register(sub)
     return parser
 
 

@@ -32,8 +32,9 @@ from std_msgs.msg import Bool
 from std_srvs.srv import SetBool
 
 from escher_core import messages, topics
-from escher_core.model import names
+from escher_core.model import RobotModel, names
 from escher_core.motion import WARNINGS, MotionConfig, MotionManager, Reply
+from escher_core.motion.kinematics import MotionKinematics
 from escher_ros.conversions import fill_vector, time_from_seconds
 from escher_ros.intake import IntakeThread, TakenByCaller, serialized, taken_by_intake
 from escher_ros.node_main import run_node
@@ -60,7 +61,7 @@ class MotionManagerNode(Node):
         self.update_period = 1.0 / self.params.values["update_rate"]
         self.core = MotionManager(self.config)
         self.kinematics = self._load_kinematics(self.params.values["urdf"])
-        self.joint_order = messages.JointOrder(self.kinematics.joint_names) if self.kinematics else None
+        self.joint_order = messages.JointOrder(self.kinematics.joint_names)
 
         self.pub_state = self.create_publisher(MotionState, private(topics.MOTION_STATE), latched())
         self.pub_contacts = self.create_publisher(ContactSet, private(topics.CONTACT_SET), latched())
@@ -90,21 +91,19 @@ class MotionManagerNode(Node):
         self.publish(force=True)
         self.intake.start()
         self.get_logger().info(f"motion manager up in {self.core.behavior}; "
-                               f"{'kinematics from ' + str(self.kinematics.model.urdf_path) if self.kinematics else 'NO robot model: stand and multi-contact are refused'}")
+                               f"kinematics from {self.kinematics.model.urdf_path}")
 
     def destroy_node(self) -> None:
         self.intake.stop()
         super().destroy_node()
 
-    def _load_kinematics(self, urdf: str):
+    def _load_kinematics(self, urdf: str) -> MotionKinematics:
+        """The robot model for the DCM, support polygon and palm speeds; a urdf it cannot load is
+        a bad parameter (ValueError: run_node exits 2)."""
         try:
-            from escher_core.model import RobotModel
-            from escher_core.motion.kinematics import MotionKinematics
             return MotionKinematics(RobotModel(Path(urdf)) if urdf else RobotModel())
-        except (FileNotFoundError, ValueError, ImportError) as err:
-            self.get_logger().error(f"robot model unavailable ({err}); without a state estimate the "
-                                    "motion manager refuses stand and multi-contact")
-            return None
+        except (FileNotFoundError, ValueError) as err:
+            raise ValueError(f"parameter urdf = {urdf!r} is not accepted: {err}") from None
 
     # ------------------------------------------------------------------ inputs
     def on_sensor(self, topic: str, data: bytes) -> None:
@@ -133,7 +132,7 @@ class MotionManagerNode(Node):
             return
         self.last_tick = t
         inputs = None
-        if self.kinematics is not None and self.odom is not None:
+        if self.odom is not None:
             if abs(messages.stamp_seconds(self.odom) - t) <= self.config.state_timeout:
                 try:
                     q, v, _ = messages.robot_state(self.odom, msg, self.joint_order)

@@ -9,7 +9,6 @@ and exits with status 1 (the bag is damaged, the output covers only the recovere
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import os
 import sys
@@ -20,7 +19,6 @@ from escher_core import topics
 PROGRESS_TOPIC = topics.absolute(topics.ESTIMATE_PROGRESS)
 ANKLE_TOPICS = {foot: topics.absolute(name) for foot, name in topics.ANKLE_FT.items()}
 EXIT_BAG_ERROR = 1
-EXIT_NO_ESTIMATOR = 3
 
 
 def register(subparsers) -> None:
@@ -165,36 +163,13 @@ def run_plot(args: argparse.Namespace) -> int:
     return _truncated(args, path, truncation)
 
 
-def _load_offline_estimator():
-    """escher_core.friction.offline.estimate_from_bag, or None while it does not exist."""
-    try:
-        from escher_core.friction.offline import estimate_from_bag
-    except ModuleNotFoundError as err:
-        if err.name and (err.name == "escher_core.friction" or err.name.startswith("escher_core.friction.")):
-            return None
-        raise
-    return estimate_from_bag
-
-
-def _as_dict(result) -> dict:
-    if dataclasses.is_dataclass(result):
-        return dataclasses.asdict(result)
-    if isinstance(result, dict):
-        return result
-    raise TypeError(f"estimate_from_bag returned {type(result).__name__}; expected dict or dataclass")
-
-
 def run_estimate(args: argparse.Namespace) -> int:
-    estimate_from_bag = _load_offline_estimator()
-    if estimate_from_bag is None:
-        print("escher bag estimate: error: the offline estimator is not available yet "
-              "(escher_core.friction.offline.estimate_from_bag does not exist)", file=sys.stderr)
-        return EXIT_NO_ESTIMATOR
     from escher_core.bag import BagReader
+    from escher_core.friction.offline import estimate_from_bag
     with BagReader(args.path, recover=True) as reader:
         truncation = reader.truncation
         try:
-            result = _as_dict(estimate_from_bag(reader.messages_present))
+            result = estimate_from_bag(reader.messages_present)
         except ValueError as err:  # OfflineError: the bag lacks what the estimate needs
             cut = f" [{truncation.describe()}]" if truncation else ""
             print(f"escher bag estimate: error: bag {reader.path}: {err}{cut}", file=sys.stderr)
