@@ -1,9 +1,11 @@
 """escher_core.rotations: the one cross product and quaternion conversion of the project."""
+import math
+
 import numpy as np
 import pinocchio as pin
 import pytest
 
-from escher_core.rotations import cross, matrix_to_quat, quat_to_matrix
+from escher_core.rotations import cross, matrix_to_quat, quat_to_matrix, tilt_angle
 
 
 def _quats(n, seed=3):
@@ -34,3 +36,14 @@ def test_matrix_to_quat_inverts_quat_to_matrix_up_to_sign():
     for q in ([1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 1.0, 0], [0.6, 0.8, 0, 0]):
         np.testing.assert_allclose(quat_to_matrix(matrix_to_quat(quat_to_matrix(q))), quat_to_matrix(q),
                                    atol=1e-12)
+
+
+def test_tilt_angle_is_the_angle_between_the_z_axes():
+    assert tilt_angle((0.0, math.sin(0.15), 0.0, math.cos(0.15))) == pytest.approx(0.3)     # 0.3 rad pitch
+    assert tilt_angle((0.0, 0.0, math.sin(0.7), math.cos(0.7))) == pytest.approx(0.0)     # yaw is no tilt
+    for q in _quats(200):
+        z = quat_to_matrix(q)[:, 2]
+        assert tilt_angle(3.0 * q) == pytest.approx(math.acos(np.clip(z[2], -1, 1)), abs=1e-7)   # any norm
+    for bad in [(0.0, 0.0, 0.0, 0.0), (math.nan, 0.0, 0.0, 1.0)]:
+        with pytest.raises(ValueError, match="finite and non-zero"):
+            tilt_angle(bad)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from escher_core.dcm import dcm, omega
-from escher_core.motion.support import convex_hull, signed_distance, tilt_angle
+from escher_core.motion.support import convex_hull, signed_distance
 from escher_core.motion import MotionCode, MotionManager, Reply
 from tests.core.motion.support import FEET, Clock, drive, inputs, new_manager, ok
 
@@ -168,7 +168,6 @@ def test_support_geometry():
     assert signed_distance((0.03, 0.0), hull) == pytest.approx(0.11)      # to the x edges at -0.08 / 0.14
     assert signed_distance((0.24, 0.0), hull) == pytest.approx(-0.10)
     assert signed_distance((0.24, 0.26), hull) == pytest.approx(-math.hypot(0.1, 0.1))
-    assert tilt_angle((0.0, math.sin(0.15), 0.0, math.cos(0.15))) == pytest.approx(0.3)
     # DCM of a CoM 0.9 m above the ground moving at 0.3 m/s: x + 0.3 / sqrt(9.81 / 0.9)
     xi = dcm((0.0, 0.0, 0.9), (0.3, 0.0, 0.0), omega(0.9 - 0.0, 9.81))
     assert xi[0] == pytest.approx(0.3 / math.sqrt(9.81 / 0.9))

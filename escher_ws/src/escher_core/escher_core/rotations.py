@@ -4,6 +4,8 @@ free-flyer q; matrices rotate frame vectors into the world.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -20,6 +22,17 @@ def quat_to_matrix(q_xyzw) -> np.ndarray:
         [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
         [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
     ])
+
+
+def tilt_angle(q_xyzw) -> float:
+    """Angle (rad) between a frame's z axis and the world z axis: acos of R[2, 2] of the quaternion
+    (x, y, z, w), normalized first; ValueError for a zero or non-finite one."""
+    x, y, z, w = (float(v) for v in q_xyzw)
+    n2 = x * x + y * y + z * z + w * w
+    if not math.isfinite(n2) or n2 < 1e-12:
+        raise ValueError("orientation quaternion must be finite and non-zero")
+    cos_tilt = 1.0 - 2.0 * (x * x + y * y) / n2     # R[2, 2]
+    return math.acos(min(1.0, max(-1.0, cos_tilt)))
 
 
 def matrix_to_quat(R: np.ndarray) -> np.ndarray:

@@ -9,7 +9,8 @@ import numpy as np
 from escher_core.model.names import HANDS
 from escher_core.motion.codes import MotionCode
 from escher_core.motion.signals import MotionInputs
-from escher_core.motion.support import convex_hull, signed_distance, tilt_angle
+from escher_core.motion.support import convex_hull, signed_distance
+from escher_core.rotations import tilt_angle
 
 
 def _xy(value) -> np.ndarray | None:

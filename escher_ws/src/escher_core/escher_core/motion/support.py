@@ -1,11 +1,10 @@
-"""Support polygon and base tilt for fall detection and the stable-stand check (the DCM: escher_core.dcm).
+"""Support polygon for fall detection and the stable-stand check (the DCM: escher_core.dcm; the
+base tilt: escher_core.rotations.tilt_angle).
 
 Everything is in the world frame, m and rad. The support polygon is the convex hull of the contact
 points' ground projections (feet corners, plus the palms in contact during multi-contact).
 """
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
@@ -58,16 +57,6 @@ def signed_distance(point, hull) -> float:
             break
     d = min(_segment_distance(p, h[i], h[(i + 1) % len(h)]) for i in range(len(h)))
     return d if inside else -d
-
-
-def tilt_angle(quaternion_xyzw) -> float:
-    """Angle (rad) between the base z axis and the world z axis, from a quaternion x y z w."""
-    x, y, z, w = (float(v) for v in quaternion_xyzw)
-    n2 = x * x + y * y + z * z + w * w
-    if not math.isfinite(n2) or n2 < 1e-12:
-        raise ValueError("base orientation quaternion must be finite and non-zero")
-    cos_tilt = 1.0 - 2.0 * (x * x + y * y) / n2     # R[2, 2]
-    return math.acos(min(1.0, max(-1.0, cos_tilt)))
 
 
 class FallDetector:
