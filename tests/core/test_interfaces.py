@@ -9,6 +9,7 @@ import pytest
 from escher_core import paths
 from escher_core.friction.lifecycle import RunCode
 from escher_core.motion.codes import MotionCode
+from escher_core.sim.disturbances import PushCode
 
 INTERFACES = paths.repo_root() / "escher_ws" / "src" / "escher_interfaces"
 STATE_CONSTANTS = {"RUNNING", "SUCCEEDED", "ABORTED"}     # FrictionEstimate.state, not a code
@@ -24,7 +25,11 @@ def test_the_message_constants_are_the_core_codes(msg, enum, skip):
     assert found == {c.name: c.value for c in enum}
 
 
-@pytest.mark.parametrize("srv", ["SetBehavior", "SetContact", "EstimateFriction"])
+def test_the_service_constants_are_the_core_codes():
+    assert constants(INTERFACES / "srv" / "ApplyWrench.srv") == {c.name: c.value for c in PushCode}
+
+
+@pytest.mark.parametrize("srv", ["SetBehavior", "SetContact", "EstimateFriction", "ApplyWrench"])
 def test_every_answer_carries_a_code(srv):
     response = (INTERFACES / "srv" / f"{srv}.srv").read_text().split("---", 1)[1]
     assert re.search(r"^uint8 code\b", response, re.M)
@@ -32,5 +37,7 @@ def test_every_answer_carries_a_code(srv):
 
 def test_the_generated_classes_carry_the_same_values():
     from escher_interfaces.msg import FrictionEstimate, MotionState
+    from escher_interfaces.srv import ApplyWrench
+    assert all(getattr(ApplyWrench.Response, c.name) == c.value for c in PushCode)
     assert all(getattr(MotionState, c.name) == c.value for c in MotionCode)
     assert all(getattr(FrictionEstimate, c.name) == c.value for c in RunCode)

@@ -121,10 +121,17 @@ def test_disturbance_service_validates_the_link(graph):
     req = ApplyWrench.Request(link="no_such_link", duration=0.1)
     req.wrench.force.y = 40.0
     res = probe.call(ApplyWrench, topics.APPLY_WRENCH, req)
-    assert not res.success and "no_such_link" in res.message
+    assert not res.success and res.code == ApplyWrench.Response.UNKNOWN_LINK and "no_such_link" in res.message
     req = ApplyWrench.Request(link="pelvis", duration=-1.0)
     res = probe.call(ApplyWrench, topics.APPLY_WRENCH, req)
-    assert not res.success and "duration" in res.message
+    assert not res.success and res.code == ApplyWrench.Response.INVALID_WRENCH and "duration" in res.message
+    req = ApplyWrench.Request(link="pelvis", duration=0.01)
+    req.wrench.torque.z = float("nan")
+    res = probe.call(ApplyWrench, topics.APPLY_WRENCH, req)
+    assert not res.success and res.code == ApplyWrench.Response.INVALID_WRENCH and "finite" in res.message
+    req = ApplyWrench.Request(link="l_sole", duration=0.01)     # a frame name is a link too
+    res = probe.call(ApplyWrench, topics.APPLY_WRENCH, req)
+    assert res.success and res.code == ApplyWrench.Response.OK, res.message
 
 
 def test_unknown_scenario_exits_with_a_message():

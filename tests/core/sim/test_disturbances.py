@@ -5,6 +5,7 @@ import numpy as np
 import pybullet as p
 import pytest
 
+from escher_core.sim.disturbances import PushCode, PushRefused
 from escher_core.sim.world import EscherWorld
 
 from .helpers import hold
@@ -46,3 +47,15 @@ def test_bad_pushes_are_refused(standing, force, torque, duration, word):
     with pytest.raises(ValueError, match=word):
         standing.apply_wrench("pelvis", force, torque, duration)
     assert standing.disturbances._wrenches == []
+
+
+def test_a_refused_push_says_why_with_its_code_and_applies_nothing():
+    with EscherWorld("standing") as w:
+        for args, code, says in [(("no_such_link", [1, 0, 0]), PushCode.UNKNOWN_LINK, "unknown link or frame 'no_such_link'"),
+                                 (("pelvis", [1, 0, np.nan]), PushCode.INVALID_WRENCH, "3 finite numbers"),
+                                 (("pelvis", [1, 0]), PushCode.INVALID_WRENCH, "3 finite numbers"),
+                                 (("pelvis", [1, 0, 0], [0, 0, 0], -0.1), PushCode.INVALID_WRENCH, "duration")]:
+            with pytest.raises(PushRefused, match=says) as err:
+                w.apply_wrench(*args)
+            assert err.value.code == code
+        assert not w.disturbances._wrenches

@@ -43,6 +43,7 @@ from builtin_interfaces.msg import Time
 
 from escher_core import messages, topics
 from escher_core.model import names
+from escher_core.sim.disturbances import PushCode, PushRefused
 from escher_core.sim.scenario import Scenario, load_scenario
 from escher_core.sim.world import EscherWorld
 from escher_ros.conversions import fill_quaternion, fill_vector, fill_wrench, float_array, time_from_seconds
@@ -172,17 +173,17 @@ class CommsManager(Node):
         return response
 
     def on_apply_wrench(self, request, response):
+        """ApplyWrench: the code (PushCode, the .srv's constants) says why not; a service push lasts > 0 s."""
         f, tq = request.wrench.force, request.wrench.torque
-        values = [f.x, f.y, f.z, tq.x, tq.y, tq.z, request.duration]
-        if not all(math.isfinite(v) for v in values) or request.duration <= 0:
-            response.success, response.message = False, "wrench and duration must be finite, duration > 0 s"
-            return response
-        try:
-            self.world.apply_wrench(request.link, np.array(values[:3]), np.array(values[3:6]), request.duration)
-        except ValueError as err:
-            response.success, response.message = False, str(err)
-            return response
-        response.success, response.message = True, f"applying to '{request.link}' for {request.duration} s"
+        if not request.duration > 0:
+            code, message = PushCode.INVALID_WRENCH, f"duration must be finite and > 0 s, got {request.duration}"
+        else:
+            try:
+                self.world.apply_wrench(request.link, [f.x, f.y, f.z], [tq.x, tq.y, tq.z], request.duration)
+                code, message = PushCode.OK, f"applying to '{request.link}' for {request.duration} s"
+            except PushRefused as err:
+                code, message = err.code, str(err)
+        response.success, response.code, response.message = code == PushCode.OK, int(code), message
         return response
 
     # --- sensors ---------------------------------------------------------------------------

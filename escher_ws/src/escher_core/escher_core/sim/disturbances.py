@@ -2,8 +2,26 @@
 a link's frame origin and a world-frame torque, held for a duration (at least one physics step)."""
 from __future__ import annotations
 
+from enum import IntEnum
+
 import numpy as np
 import pybullet as p
+
+
+class PushCode(IntEnum):
+    """Why a push was answered as it was: the constants of escher_interfaces/srv/ApplyWrench.srv."""
+
+    OK = 0
+    UNKNOWN_LINK = 1      # no URDF link or frame of that name
+    INVALID_WRENCH = 2    # a force or torque that is not 3 finite numbers, a duration not finite >= 0 s
+
+
+class PushRefused(ValueError):
+    """A push refused (nothing applied), with its code."""
+
+    def __init__(self, code: PushCode, message: str) -> None:
+        super().__init__(message)
+        self.code = code
 
 
 class Disturbances:
@@ -15,15 +33,19 @@ class Disturbances:
 
     def push(self, link: str, force, torque=(0.0, 0.0, 0.0), duration: float = 0.0) -> None:
         """Push `link` (a link or frame name) with `force` (N) and `torque` (N*m), world frame, for
-        `duration` s. ValueError for an unknown link or a non-finite / wrong-shaped vector."""
-        j = self.body.link_index(link)
+        `duration` s. PushRefused (a ValueError with its PushCode) for an unknown link or a
+        non-finite / wrong-shaped vector or duration; nothing is applied then."""
+        try:
+            j = self.body.link_index(link)
+        except ValueError as err:
+            raise PushRefused(PushCode.UNKNOWN_LINK, str(err)) from None
         f = np.asarray(force, dtype=float)
         t = np.asarray(torque, dtype=float)
         if f.shape != (3,) or t.shape != (3,) or not (np.all(np.isfinite(f)) and np.all(np.isfinite(t))):
-            raise ValueError(f"apply_wrench: force and torque must be 3 finite numbers each, "
-                             f"got {force!r}, {torque!r}")
+            raise PushRefused(PushCode.INVALID_WRENCH, f"apply_wrench: force and torque must be 3 finite numbers "
+                                                       f"each, got {force!r}, {torque!r}")
         if not (np.isfinite(duration) and duration >= 0):
-            raise ValueError(f"apply_wrench: duration must be >= 0 s, got {duration!r}")
+            raise PushRefused(PushCode.INVALID_WRENCH, f"apply_wrench: duration must be >= 0 s, got {duration!r}")
         self._wrenches.append([j, f, t, max(1, int(round(duration / self.dt)))])
 
     def clear(self) -> None:

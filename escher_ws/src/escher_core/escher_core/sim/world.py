@@ -223,7 +223,8 @@ class EscherWorld(PhysicsClient):
     def apply_wrench(self, link: str, force, torque=(0.0, 0.0, 0.0), duration: float = 0.0) -> None:
         """Push `link` (a link or frame name) with a world-frame force (N) at its frame origin and
         a world-frame torque (N*m) for `duration` s (at least one step), like Gazebo's
-        apply_body_wrench. ValueError for an unknown link or a non-finite / wrong-shaped vector.
+        apply_body_wrench. PushRefused (a ValueError with its PushCode, disturbances.py) for an
+        unknown link or a non-finite / wrong-shaped vector.
         """
         self.disturbances.push(link, force, torque, duration)
 
