@@ -1,5 +1,5 @@
 # The thesis 4.4 CoM shift: ESCHER leans on a table with its right palm and moves its CoM 0.3 m
-# forward (tests/test_control_balance.py, test_com_moves_0_3_m_forward_leaning_on_the_table).
+# forward (tests/core/control/test_sim_loop.py, test_com_moves_0_3_m_forward_leaning_on_the_table).
 #
 # Geometry (world frame: x forward from the robot, y left, z up; ground plane z = 0):
 # - Robot: soles at the NOMINAL_STANCE place of scenario_box (sole centres at x = 0.03 m,
