@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from rosbags.typesys.store import Typestore
 
+from escher_core.bag import cdr
 from escher_core.model import names
 
 PACKAGE = "escher_interfaces/msg/"
@@ -57,7 +58,7 @@ class Upgrader:
         and FrictionEstimate; only those are decoded and written again)."""
         if self.same_fields.get(msgtype, True):
             return data
-        msg = self.recorded.deserialize_cdr(data, msgtype)
+        msg = cdr.deserialize(self.recorded, data, msgtype)
         upgrade_names(msgtype, msg)
         return self.current.serialize_cdr(self._convert(msg, msgtype), msgtype)
 

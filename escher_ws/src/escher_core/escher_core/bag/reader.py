@@ -16,7 +16,7 @@ from pathlib import Path
 from rosbags.interfaces import Qos
 from rosbags.serde import SerdeError
 
-from escher_core.bag import ros2_profile
+from escher_core.bag import cdr, ros2_profile
 from escher_core.bag.errors import BagError
 from escher_core.bag.legacy import Upgrader
 from escher_core.bag.mcap_file import READ_ERRORS, McapFile, Truncation
@@ -233,7 +233,7 @@ class BagReader:
             else:
                 try:
                     msg = self.upgrader.message(
-                        types[topic], self.typestore.deserialize_cdr(message.data, types[topic]))
+                        types[topic], cdr.deserialize(self.typestore, message.data, types[topic]))
                 except (SerdeError, *READ_ERRORS) as err:
                     raise BagError(f"bag {self.path}: corrupted: message {index} (topic "
                                    f"{topic}, t = {stamp} ns) cannot be decoded as "
