@@ -18,7 +18,7 @@ Real processes over real DDS, two runs:
    sensor tick (with --comms-manager: after it started recording /joint_states). The file is read back with BagReader(recover=True) (what
    `escher bag info` and `escher bag estimate` do): seconds and messages recovered, and whether
    the recovered /joint_states ticks are contiguous from the first; and `escher bag info`'s line.
-Prints one JSON object (indented without --json); tests/test_bag_durable.py runs a short version.
+Prints one JSON object (indented without --json); tests/graph/test_bag_durability.py runs a short version.
 """
 from __future__ import annotations
 
