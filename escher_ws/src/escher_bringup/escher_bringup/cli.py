@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from importlib import metadata
 
 # sub-command modules, imported lazily so that `escher three-link` does not load rclpy
 COMMANDS = ("three_link", "launch", "estimate", "demo", "bag", "support_region")
@@ -17,10 +18,22 @@ COMMANDS = ("three_link", "launch", "estimate", "demo", "bag", "support_region")
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="escher", description="ESCHER whole-body control and friction estimation")
+    parser.add_argument("--version", action="version", version=f"escher {version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
         importlib.import_module(f"escher_bringup.commands.{name}").register(sub)
     return parser
+
+
+def version() -> str:
+    """The installed version: the `escher` distribution (pip install of the repository) or, in a
+    colcon install, the escher_bringup package's."""
+    for distribution in ("escher", "escher_bringup"):
+        try:
+            return metadata.version(distribution)
+        except metadata.PackageNotFoundError:
+            continue
+    return "unknown"
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -2,7 +2,8 @@
 
 Every node refuses a bad parameter the same way: its constructor raises ValueError (escher_ros.
 parameters checks each value against config/<node>.yaml), and run_node prints one line
-`name: what is wrong and what is accepted` and exits 2, nothing started.
+`name: what is wrong and what is accepted` and exits 2, nothing started. `-h`/`--help` (before
+any --ros-args) prints the node's parameters from that file and exits 0, nothing started.
 """
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
+from escher_core.params_help import usage
 from escher_ros.transport import use_escher_profile
 
 EXIT_BAD_PARAMETER = 2
@@ -31,8 +33,12 @@ def run_node(name: str, make_node: Callable[[], Node], argv: list[str] | None = 
     with its own loop. signals=False: rclpy installs no signal handlers (the node handles SIGINT
     and SIGTERM itself, e.g. to close a bag).
     """
+    argv = list(argv if argv is not None else sys.argv)
+    if wants_help(argv):
+        print(usage(name))
+        return 0
     use_escher_profile()
-    rclpy.init(args=argv if argv is not None else sys.argv,
+    rclpy.init(args=argv,
                signal_handler_options=SignalHandlerOptions.ALL if signals else SignalHandlerOptions.NO)
     try:
         node = make_node()
@@ -57,3 +63,9 @@ def run_node(name: str, make_node: Callable[[], Node], argv: list[str] | None = 
         node.destroy_node()
         rclpy.try_shutdown()
     return status
+
+
+def wants_help(argv: list[str]) -> bool:
+    """-h or --help among the node's own arguments (those before --ros-args; argv[0] is the program)."""
+    own = argv[1:argv.index("--ros-args")] if "--ros-args" in argv else argv[1:]
+    return "-h" in own or "--help" in own
