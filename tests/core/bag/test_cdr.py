@@ -88,3 +88,18 @@ def test_the_bag_reader_reads_a_bag_written_with_serialize_message(tmp_path):
         reader.verify()
     assert [(list(m.contacts), list(m.contact_weights), m.message) for m in msgs] == \
         [(["left_hand"], [], "loading"), ([], [], "x")]
+
+
+def test_rclpys_bytes_padded_to_4_as_dds_carries_them_decode_and_other_lengths_do_not():
+    """A bag written with serialize_message, played over DDS and recorded again, holds rclpy's
+    bytes padded to a multiple of 4 (MotionState "multi_contact", ["left_hand"]: 98 -> 100)."""
+    ts = escher_typestore()
+    original = motion_state(["left_hand"], [], "")
+    original.behavior = "multi_contact"
+    data = bytes(serialize_message(original))
+    assert len(data) % 4 != 0, "a layout whose rclpy length is not 4-aligned"
+    padded = data + b"\0" * (-len(data) % 4)
+    msg = cdr.deserialize(ts, padded, STATE)
+    assert (msg.behavior, list(msg.contacts), list(msg.contact_weights)) == ("multi_contact", ["left_hand"], [])
+    with pytest.raises(SerdeError):
+        cdr.deserialize(ts, padded + b"\0\0\0\0", STATE)

@@ -13,7 +13,12 @@ the final alignment (up to 3 bytes) after the last field and refuses the rest ("
 mismatch"). A message published over DDS has its exact length (the payload's), so this concerns
 bytes serialized in Python, e.g. bags written with serialize_message.
 
-`deserialize` accepts the bytes rosbags accepts and, besides, exactly rclpy's length.
+Those bytes, played back over DDS (bag_player publishes a bag's bytes as they are), arrive padded
+to a multiple of 4, as every DDS payload is: a recording of the playback holds rclpy's length
+rounded up to 4.
+
+`deserialize` accepts the bytes rosbags accepts and, besides, exactly rclpy's length or that
+length rounded up to 4 (the DDS payload of it).
 """
 from __future__ import annotations
 
@@ -29,14 +34,17 @@ HEADER = 4   # bytes of the encapsulation header (representation id, options)
 
 def deserialize(typestore: Typestore, data, msgtype: str):
     """The rosbags message of CDR `data` of `msgtype`; SerdeError when the bytes do not decode or
-    their length is neither the fields' (plus the final alignment) nor rclpy's estimate of it."""
+    their length is neither the fields' (plus the final alignment) nor rclpy's estimate of it
+    (nor that rounded up to 4, as DDS carries it)."""
     try:
         return typestore.deserialize_cdr(data, msgtype)
     except SerdeError as refused:
         msg = _fields(typestore, data, msgtype)
         try:
-            if msg is not None and len(data) == HEADER + rclpy_size(typestore, msgtype, msg):
-                return msg
+            if msg is not None:
+                size = HEADER + rclpy_size(typestore, msgtype, msg)
+                if len(data) in (size, _align(size, 4)):
+                    return msg
         except SerdeError:
             pass
         raise refused from None
