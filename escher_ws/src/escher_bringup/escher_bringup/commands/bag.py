@@ -1,4 +1,5 @@
-"""`escher bag info|plot|estimate|trim PATH`: offline bag tools, no ROS process needed.
+"""`escher bag info|plot|estimate|trim PATH`: offline bag tools, no ROS process needed (`escher
+bag record|play` run the recorder and player nodes: commands/bag_nodes.py).
 
 Every bag problem is reported as one line `escher bag <cmd>: error: bag <file>: <problem>` on
 stderr with exit status 1, never a traceback. A truncated bag (a recorder killed before close) is
@@ -47,6 +48,9 @@ def register(subparsers) -> None:
     trim.add_argument("path", help="rosbag2 directory or .mcap file")
     trim.add_argument("-o", "--output", required=True, help=".mcap file to write")
     trim.set_defaults(func=_guarded(run_trim))
+
+    from escher_bringup.commands import bag_nodes
+    bag_nodes.register(sub)
 
 
 def _guarded(func):
