@@ -21,7 +21,8 @@ from std_msgs.msg import String
 from escher_core import paths, topics
 from tests.graph.support import Probe, domain, ros_env
 
-pytestmark = [pytest.mark.dds, pytest.mark.slow]
+pytestmark = [pytest.mark.dds, pytest.mark.slow,
+              pytest.mark.timeout(2400)]   # the colcon build (fixture) is 1-4 min alone, >10 min on a loaded machine
 ROOT = paths.repo_root()
 VENV = Path(sys.prefix)
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
