@@ -26,7 +26,7 @@ from tf2_msgs.msg import TFMessage
 from escher_core import paths, topics
 from escher_core.model.kinematic_tree import KinematicTree
 from escher_ros.conversions import fill_quaternion, fill_vector
-from escher_ros.intake import TakenByCaller, take, taken_by_intake
+from escher_ros.intake import TakenByCaller, take_newest, taken_by_intake
 from escher_ros.node_main import run_node
 from escher_ros.parameters import NodeParameters
 
@@ -79,12 +79,6 @@ class RobotStatePublisher(Node):
         self.get_logger().info(f"{self.tree.name} from {path}: {len(self.tree.links)} links, "
                                f"{len(self.tree.fixed)} on tf_static; tf at {p['publish_frequency']:.0f} Hz")
 
-    def newest(self, subscription):
-        msg = None
-        while (taken := take(subscription)) is not None:
-            msg = taken
-        return msg
-
     def positions(self, js: JointState):
         """The moving joints' positions (tree order) of a joint state; None if one is missing."""
         if self.order is None or list(js.name) != self.names:
@@ -98,7 +92,7 @@ class RobotStatePublisher(Node):
         return [js.position[i] for i in self.order]
 
     def publish(self) -> None:
-        odom = self.newest(self.odom_sub)
+        odom = take_newest(self.odom_sub)
         if odom is not None:
             if self.base_tf is None:
                 self.base_tf = transform(odom.header.frame_id, odom.child_frame_id)
@@ -107,7 +101,7 @@ class RobotStatePublisher(Node):
             t = self.base_tf.transform
             t.translation.x, t.translation.y, t.translation.z = pose.position.x, pose.position.y, pose.position.z
             t.rotation = pose.orientation
-        js = self.newest(self.joints_sub)
+        js = take_newest(self.joints_sub)
         if js is None or (js.header.stamp.sec, js.header.stamp.nanosec) <= self.last_stamp:
             return
         positions = self.positions(js)

@@ -84,6 +84,14 @@ def take(subscription, raw: bool = False):
     return None if taken is None else taken[0]
 
 
+def take_newest(subscription):
+    """The newest queued message of `subscription` (the others dropped), or None."""
+    msg = None
+    while (taken := take(subscription)) is not None:
+        msg = taken
+    return msg
+
+
 class IntakeThread:
     """Takes every message of `subscriptions` on its own thread and calls `handle(topic, msg)`.
 
