@@ -14,10 +14,11 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 
 setup: $(VENV)/.deps $(VENV)/.interfaces $(VENV)/.ament
 
-# Debian build tools for the rosidl build (present on most machines; installed when missing)
+# Debian build tools for the rosidl build, and chromium for the live view's browser test (present on
+# most machines; installed when missing)
 $(VENV)/.tools:
-	@command -v cmake >/dev/null && command -v g++ >/dev/null || \
-	  (apt-get update -qq && apt-get install -y -qq cmake g++ >/dev/null)
+	@command -v cmake >/dev/null && command -v g++ >/dev/null && command -v chromium >/dev/null || \
+	  (apt-get update -qq && apt-get install -y -qq cmake g++ chromium >/dev/null)
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	@touch $@
 

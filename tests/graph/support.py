@@ -33,7 +33,7 @@ DOMAINS: dict[str, int] = {
     "multicontact": 65,
     "end_to_end": 66, "end_to_end_offline": 67, "end_to_end_large_step": 68,
     "bag_replay": 69,
-    "namespaces": 80, "robot_state_publisher": 81, "estimate_cancel": 82, "live_view": 83, "colcon_install": 84,
+    "namespaces": 80, "robot_state_publisher": 81, "estimate_cancel": 82, "live_page": 83, "colcon_install": 84,
     "bag_cli": 85,
     "bag_durability": 70, "bag_durability_kill": 71,   # tools/bag_durability.py --domain 70
 }

@@ -12,7 +12,7 @@ import sys
 from importlib import metadata
 
 # sub-command modules, imported lazily so that `escher three-link` does not load rclpy
-COMMANDS = ("three_link", "launch", "estimate", "demo", "bag", "support_region")
+COMMANDS = ("three_link", "launch", "estimate", "demo", "bag", "view", "support_region")
 
 
 def build_parser() -> argparse.ArgumentParser:

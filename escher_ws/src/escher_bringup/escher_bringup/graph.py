@@ -30,6 +30,8 @@ NODES = {
     topics.FRICTION_ESTIMATOR: "escher_friction.friction_estimator",
     topics.BAG_RECORDER: "escher_bringup.bag_recorder",
     topics.ROBOT_STATE_PUBLISHER: "escher_description.robot_state_publisher",
+    topics.BAG_PLAYER: "escher_bringup.bag_player",
+    topics.LIVE_VIEW: "escher_bringup.live_view",
 }
 
 

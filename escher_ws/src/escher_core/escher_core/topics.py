@@ -18,6 +18,7 @@ STATE_ESTIMATOR = "state_estimator"
 BAG_RECORDER = "bag_recorder"
 BAG_PLAYER = "bag_player"
 ROBOT_STATE_PUBLISHER = "robot_state_publisher"
+LIVE_VIEW = "live_view"
 
 CLOCK = "/clock"
 

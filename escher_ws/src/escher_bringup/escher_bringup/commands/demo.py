@@ -15,6 +15,7 @@ from pathlib import Path
 
 from escher_bringup.commands.estimate import add_estimate_arguments, estimate_request, print_progress
 from escher_bringup.commands.launch import graph_nodes
+from escher_bringup.commands.view import add_view_arguments
 from escher_bringup.commands.validate import finite_positive
 from escher_core import paths, topics
 from escher_core.friction.plot import plot_run, record_of
@@ -35,6 +36,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--record", metavar="PATH", help="record the run to this MCAP bag")
     p.add_argument("--plot", metavar="PNG", default=str(paths.work_dir("demo") / "estimate.png"),
                    help="plot of F_T, F_N and mu over time (default build/demo/estimate.png)")
+    add_view_arguments(p)
     p.set_defaults(func=run)
 
 
@@ -49,7 +51,8 @@ def run(args: argparse.Namespace) -> int:
     from escher_bringup.graph import Graph
 
     wall0 = time.monotonic()
-    nodes = graph_nodes("box", args.record, mu_s=args.mu_s, mu_k=args.mu_k)
+    nodes = graph_nodes("box", args.record, mu_s=args.mu_s, mu_k=args.mu_k,
+                        view_port=args.view_port if args.view else None)
     with Graph(nodes) as graph, GraphClient("escher_demo") as client:
         try:
             say("starting comms_manager, momentum_controller, motion_manager, friction_estimator")

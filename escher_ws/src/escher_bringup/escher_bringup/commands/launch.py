@@ -6,12 +6,14 @@ import argparse
 import time
 from pathlib import Path
 
+from escher_bringup.commands.view import add_view_arguments
 from escher_bringup.graph import Graph, NodeSpec
 from escher_core import topics
 
 
 def graph_nodes(scenario: str, record: str | None = None, mu_s: float | None = None,
-                mu_k: float | None = None, lockstep: bool = True) -> list[NodeSpec]:
+                mu_k: float | None = None, lockstep: bool = True, view_port: int | None = None) -> list[NodeSpec]:
+    """The graph's nodes; view_port: with the live view on that port."""
     comms = {"scenario": scenario, "lockstep": lockstep}
     if mu_s is not None:
         comms["box_mu_s"] = mu_s
@@ -20,6 +22,8 @@ def graph_nodes(scenario: str, record: str | None = None, mu_s: float | None = N
     nodes = [NodeSpec(topics.COMMS_MANAGER, comms), NodeSpec(topics.MOMENTUM_CONTROLLER),
              NodeSpec(topics.MOTION_MANAGER), NodeSpec(topics.FRICTION_ESTIMATOR),
              NodeSpec(topics.ROBOT_STATE_PUBLISHER)]
+    if view_port is not None:
+        nodes.append(NodeSpec(topics.LIVE_VIEW, {"port": view_port}))
     if record:
         # log time = header stamp: deterministic in lockstep, so a replay reproduces the run
         nodes.insert(0, NodeSpec(topics.BAG_RECORDER, {"output": record, "use_sim_time": True, "log_time": "header"}))
@@ -32,6 +36,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--record", metavar="PATH", help="record the run to this MCAP bag")
     p.add_argument("--real-time", action="store_true", help="free-running real time instead of lockstep")
     add_graph_arguments(p)
+    add_view_arguments(p)
     p.set_defaults(func=run)
 
 
@@ -58,7 +63,8 @@ def params_file_argument(value: str) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    nodes = graph_nodes(args.scenario, args.record, lockstep=not args.real_time)
+    nodes = graph_nodes(args.scenario, args.record, lockstep=not args.real_time,
+                        view_port=args.view_port if args.view else None)
     with Graph(nodes, echo=True, namespace=args.namespace, params_file=args.params_file) as graph:
         try:
             while True:
