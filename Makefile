@@ -9,7 +9,7 @@ PACKAGE_FILES := $(wildcard escher_ws/src/*/package.xml escher_ws/src/*/setup.cf
 # the tests isolate their own DDS domains; keep discovery on this machine
 export ROS_AUTOMATIC_DISCOVERY_RANGE ?= LOCALHOST
 
-.PHONY: setup demo test bench colcon clean
+.PHONY: setup demo test bench bench-deps bench-tsid tsid-venv colcon clean
 
 setup: $(VENV)/.deps $(VENV)/.interfaces $(VENV)/.ament
 
@@ -43,6 +43,18 @@ test: setup
 bench: setup
 	$(PY) tools/bench_physics.py
 	$(PY) tools/bench_controller.py
+
+# benchmark-only: the profilers and QP solvers of the `bench` extra (tools/qp_solvers.py, ...)
+bench-deps: setup
+	$(PY) -m pip install -q -e '.[dev,build,bench]'
+
+# TSID 1.10 in its own environment build/tsid-venv (pin 4.0.0, libtsid built from source: 4-9 min
+# once); tools/bench_controller.py --compare-tsid builds it on first use as well. CI never needs it.
+tsid-venv:
+	bash tools/tsid_venv.sh build/tsid-venv
+
+bench-tsid: setup tsid-venv
+	$(PY) tools/bench_controller.py --compare-tsid
 
 # the same workspace built by colcon (a CI step shows the ROS layout is real)
 colcon: setup

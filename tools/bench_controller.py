@@ -1,39 +1,63 @@
 #!/usr/bin/env python3
 """Time one momentum controller tick (model update + QP build + solve) for two feet + one hand.
 
-    .venv/bin/python tools/bench_controller.py [--ticks 3000] [--profile] [--lockstep 5]
+    .venv/bin/python tools/bench_controller.py [--ticks 3000] [--profile | --pyinstrument] [--lockstep 5] [--json]
+    .venv/bin/python tools/bench_controller.py --compare-tsid [--blocks 10] [--block-ticks 300] [--json]
 
-The robot stands in scenario_box with the right palm on the box top (HAND_ON_BOX), the hand
-contact fully loaded and a 15 N normal-force setpoint; the loop is closed (PyBullet 1 kHz), so
+The robot stands in scenario_box with the right palm on the box top (tools/bench_scene.py), the
+hand contact fully loaded and a 15 N normal-force setpoint; the loop is closed (PyBullet 1 kHz), so
 every tick is a warm-started solve of a slightly different QP, as in operation.  Only the
 controller's step() is timed (wall clock, perf_counter).  Prints median, p90, p99 and max, the
-split into model update / QP build / OSQP solve, and the real-time factor of the pure-Python
-loop (controller + physics).  With --lockstep S it also starts the comms_manager and the
-momentum_controller nodes as separate processes (DDS domain 42, localhost) and reports the
-real-time factor of the lockstep loop over S s of sim time after the controller took over.
+split into model update / task terms / QP build / OSQP update (data + KKT refactorisation) / OSQP
+solve / the rest (status, torques), and the real-time factor of the pure-Python loop (controller +
+physics).  --profile (cProfile) or --pyinstrument profiles the timed ticks.  With --lockstep S it
+also starts the comms_manager and the momentum_controller nodes as separate processes (DDS domain
+42, localhost) and reports the real-time factor of the lockstep loop over S s of sim time after
+the controller took over.
+
+--compare-tsid times TSID's tick on the equivalent problem over the same states, alternating
+blocks in one run (tools/tsid_compare.py states the problem and where the two formulations
+differ; TSID runs in its own environment build/tsid-venv, built by tools/tsid_venv.sh on first use).
+--json prints one JSON object (with --compare-tsid: escher_median_ms, tsid_median_ms, ratio, ...).
 """
 from __future__ import annotations
 
 import argparse
+import json
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
-from escher_comms.hardware import EscherWorld
-from escher_core import messages, topics
-from escher_core.control import MomentumController
-from escher_core.control.sim_loop import ClosedLoop
-from escher_core.model.postures import HAND_ON_BOX
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_scene import hand_on_box_loop  # noqa: E402
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--ticks", type=int, default=3000, help="timed control ticks (default 3000)")
     ap.add_argument("--profile", action="store_true", help="cProfile the timed ticks")
+    ap.add_argument("--pyinstrument", action="store_true", help="pyinstrument (sampling) profile of the timed ticks")
     ap.add_argument("--lockstep", type=float, default=0.0, metavar="S",
                     help="also measure the DDS lockstep loop's real-time factor over S s of sim time")
+    ap.add_argument("--compare-tsid", action="store_true", help="escher's tick against TSID's (tools/tsid_compare.py)")
+    ap.add_argument("--blocks", type=int, default=10, help="--compare-tsid: alternating blocks (default 10)")
+    ap.add_argument("--block-ticks", type=int, default=300, help="--compare-tsid: ticks per block (default 300)")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
     args = ap.parse_args()
-    bench_tick(args)
+    if min(args.ticks, args.blocks, args.block_ticks) < 1:
+        ap.error("--ticks, --blocks and --block-ticks must be >= 1")
+    if args.compare_tsid:
+        from tsid_compare import compare, print_report
+        r = compare(hand_on_box_loop(), args.blocks, args.block_ticks)
+        print(json.dumps(r, indent=1) if args.json else "", end="\n" if args.json else "")
+        if not args.json:
+            print_report(r)
+        return
+    r = bench_tick(args)
+    if args.json:
+        print(json.dumps(r, indent=1))
     if args.lockstep > 0:
         bench_lockstep(args.lockstep)
 
@@ -65,9 +89,9 @@ def bench_lockstep(sim_seconds: float, domain: int = 42) -> None:
         fallbacks = [0]
 
         def on_status(msg):
-            stamps.append((messages.stamp_seconds(msg), time.monotonic()))
+            stamps.append((msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, time.monotonic()))
             fallbacks[0] += int(msg.fallback)
-        node.create_subscription(ControllerStatus, topics.CONTROLLER_STATUS, on_status,
+        node.create_subscription(ControllerStatus, "/momentum_controller/status", on_status,
                                  QoSProfile(depth=100000, reliability=ReliabilityPolicy.RELIABLE))
         deadline = time.monotonic() + 120 + 20 * sim_seconds
         while time.monotonic() < deadline and (not stamps or stamps[-1][0] - stamps[0][0] < sim_seconds + 0.5):
@@ -92,64 +116,105 @@ def bench_lockstep(sim_seconds: float, domain: int = 42) -> None:
                 p.kill()
 
 
-def bench_tick(args) -> None:
+class TickSplit:
+    """Wall time of each part of controller.step(), by wrapping the parts on the instances."""
 
-    world = EscherWorld("box", physics_rate=1000.0)
-    world.reset("hand_on_box")
-    ctrl = MomentumController()
-    ctrl.set_posture_reference("hand_on_box")
-    loop = ClosedLoop(world, ctrl, hold_target=HAND_ON_BOX)
-    loop.hold(0.3)
-    loop.handover()
-    loop.run(0.5, before_tick=lambda k: ctrl.set_contact_weights({"right_hand": min(1.0, (k + 1) / 400)}))
-    ctrl.set_hand_wrench("right_hand", [0.0, 0.0, 15.0])
-    loop.run(0.2)
+    PARTS = ("update", "tasks", "build", "osqp_update", "osqp_solve")
 
-    # instrument the three phases of a tick
-    model, phases = ctrl.model, {"update": [], "solve": []}
-    orig_update = model.update
+    def __init__(self, ctrl):
+        self.t = {p: 0.0 for p in self.PARTS}
+        self.per_tick = {p: [] for p in self.PARTS}
+        self.restore = []
+        self.wrap(ctrl.model, "update", "update")
+        for task in (ctrl._dcm, ctrl._angular, ctrl._pelvis, ctrl._posture,
+                     *ctrl._contact_tasks.values(), *ctrl._hand_tasks.values()):
+            self.wrap(task, "term", "tasks")
+        qp = ctrl._last_qp
+        self.wrap(qp, "build", "build")
+        self.wrap(qp._solver, "update", "osqp_update")
+        self.wrap(qp._solver, "solve", "osqp_solve")
 
-    def timed_update(q, v):
-        t = time.perf_counter()
-        orig_update(q, v)
-        phases["update"].append(time.perf_counter() - t)
-    model.update = timed_update
+    def wrap(self, obj, name: str, part: str) -> None:
+        fn = getattr(obj, name)
 
+        def timed(*a, **kw):
+            t0 = time.perf_counter()
+            try:
+                return fn(*a, **kw)
+            finally:
+                self.t[part] += time.perf_counter() - t0
+        setattr(obj, name, timed)
+        self.restore.append((obj, name))
+
+    def tick_done(self) -> None:
+        for p in self.PARTS:
+            self.per_tick[p].append(self.t[p])
+            self.t[p] = 0.0
+
+    def close(self) -> None:
+        for obj, name in self.restore:
+            delattr(obj, name)
+
+
+def bench_tick(args) -> dict:
+    loop = hand_on_box_loop()
+    world, ctrl = loop.world, loop.ctrl
+    split = TickSplit(ctrl)
     ticks, iters = [], []
     prof = None
     if args.profile:
         import cProfile
         prof = cProfile.Profile()
+    elif args.pyinstrument:
+        import pyinstrument
+        prof = pyinstrument.Profiler(interval=0.0001)
     wall0 = time.perf_counter()
     for _ in range(args.ticks):
         st = world.state()
-        if prof:
+        if args.profile:
             prof.enable()
+        elif prof:
+            prof.start()
         t = time.perf_counter()
         res = ctrl.step(st.q, st.v, st.time)
         ticks.append(time.perf_counter() - t)
-        if prof:
+        if args.profile:
             prof.disable()
-        qp = ctrl._last_qp
-        phases["solve"].append(qp.last_solve_time)
+        elif prof:
+            prof.stop()
+        split.tick_done()
         iters.append(res.iterations)
         world.step(res.tau)
     wall = time.perf_counter() - wall0
-    model.update = orig_update
+    split.close()
     ms = np.array(ticks) * 1e3
-    up, so = np.array(phases["update"]) * 1e3, np.array(phases["solve"]) * 1e3
-    print(f"controller tick, two feet + right hand ({ctrl._last_qp.nx} QP variables, "
-          f"{ctrl._last_qp.m} constraints), {args.ticks} closed-loop ticks:")
-    print(f"  median {np.median(ms):.3f} ms   p90 {np.percentile(ms, 90):.3f} ms   "
-          f"p99 {np.percentile(ms, 99):.3f} ms   max {ms.max():.3f} ms")
-    print(f"  split (median): model update {np.median(up):.3f} ms, OSQP solve {np.median(so):.3f} ms, "
-          f"tasks + build + output {np.median(ms - up - so):.3f} ms;  OSQP iterations median "
-          f"{int(np.median(iters))}, max {max(iters)}")
-    print(f"  fallbacks {loop.fallbacks}, real-time factor of controller + physics loop "
-          f"{args.ticks * world.dt / wall:.2f}")
-    if prof:
+    parts = {p: np.array(v) * 1e3 for p, v in split.per_tick.items()}
+    rest = ms - sum(parts.values())
+    qp = ctrl._last_qp
+    r = {"ticks": args.ticks, "variables": qp.nx, "rows": qp.m,
+         "median_ms": float(np.median(ms)), "p90_ms": float(np.percentile(ms, 90)),
+         "p99_ms": float(np.percentile(ms, 99)), "max_ms": float(ms.max()),
+         "split_median_ms": {**{p: float(np.median(v)) for p, v in parts.items()}, "rest": float(np.median(rest))},
+         "osqp_iterations_median": int(np.median(iters)), "osqp_iterations_max": int(max(iters)),
+         "fallbacks": loop.fallbacks, "loop_real_time_factor": args.ticks * world.dt / wall}
+    if not args.json:
+        sm = r["split_median_ms"]
+        print(f"controller tick, two feet + right hand ({qp.nx} QP variables, {qp.m} constraints), "
+              f"{args.ticks} closed-loop ticks:")
+        print(f"  median {r['median_ms']:.3f} ms   p90 {r['p90_ms']:.3f} ms   p99 {r['p99_ms']:.3f} ms   "
+              f"max {r['max_ms']:.3f} ms")
+        print(f"  split (medians, ms): model update {sm['update']:.3f}, task terms {sm['tasks']:.3f}, "
+              f"QP build {sm['build']:.3f}, OSQP update {sm['osqp_update']:.3f}, OSQP solve {sm['osqp_solve']:.3f}, "
+              f"rest {sm['rest']:.3f};  OSQP iterations median {r['osqp_iterations_median']}, "
+              f"max {r['osqp_iterations_max']}")
+        print(f"  fallbacks {loop.fallbacks}, real-time factor of controller + physics loop "
+              f"{r['loop_real_time_factor']:.2f}")
+    if args.profile:
         import pstats
-        pstats.Stats(prof).sort_stats("tottime").print_stats(18)
+        pstats.Stats(prof, stream=sys.stderr if args.json else sys.stdout).sort_stats("tottime").print_stats(25)
+    elif prof:
+        print(prof.output_text(unicode=False, color=False, show_all=False), file=sys.stderr if args.json else sys.stdout)
+    return r
 
 
 if __name__ == "__main__":
