@@ -234,6 +234,11 @@ def main() -> int:
     result["controlled_fraction"] = statistics.median(w["controlled_fraction"] for w in ws)
     result["nodes"] = {n: {k: statistics.median(w["nodes"][n][k] for w in ws)
                            for k in ("cpu_ms_per_tick", "dds_cpu_ms_per_tick", "rss_mb")} for n in pids}
+    if timer_dir:
+        for n in pids:
+            result["nodes"][n]["functions_ms_per_tick"] = {
+                k: statistics.median(w["nodes"][n]["functions_ms_per_tick"].get(k, 0.0) for w in ws)
+                for k in ws[-1]["nodes"][n]["functions_ms_per_tick"]}
     if args.json:
         print(json.dumps(result, indent=1))
         return 0
@@ -244,11 +249,8 @@ def main() -> int:
         for n, v in result["nodes"].items()))
     if timer_dir:
         for n in pids:
-            split = {k: statistics.median(w["nodes"][n]["functions_ms_per_tick"].get(k, 0.0) for w in ws)
-                     for k in ws[-1]["nodes"][n]["functions_ms_per_tick"]}
-            result["nodes"][n]["functions_ms_per_tick"] = split
             print(f"{n} CPU ms per tick by function (exclusive, median): "
-                  + ", ".join(f"{k} {ms:.3f}" for k, ms in split.items()))
+                  + ", ".join(f"{k} {ms:.3f}" for k, ms in result["nodes"][n]["functions_ms_per_tick"].items()))
     for n, v in result.get("pyspy", {}).get("nodes", {}).items():
         parts = v.get("parts_ms_per_tick", {})
         print(f"py-spy {n} ({v['cpu_ms_per_tick']:.2f} ms/tick): " + ", ".join(f"{k} {ms:.3f}" for k, ms in parts.items()))

@@ -24,7 +24,10 @@ Both ticks include the model update (Pinocchio), every task, the QP build and th
 run on one thread (OMP_NUM_THREADS=1 for TSID, whose local build links OpenMP). Both
 sides run in one process pair, in alternating blocks over the same closed-loop states: escher
 controls the PyBullet robot for a block (its ticks timed), then TSID solves each state of that
-block (its ticks timed), then the next block.
+block (its ticks timed), then the next block. Each tick is timed in wall time (perf_counter: the
+medians and p99 the issue asks for) and in CPU time of the ticking thread (thread_time: on a
+machine loaded by others the longer Python tick is preempted more often, so the wall ratio
+there grows; the CPU ratio stays put).
 """
 from __future__ import annotations
 
@@ -32,6 +35,7 @@ import os
 import pickle
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -115,18 +119,21 @@ def compare(loop, blocks: int, block_ticks: int) -> dict:
     try:
         st = world.state()
         sizes = worker.ask({"setup": tsid_setup(ctrl, st.q)})
-        esc, ts, tau_diff, normals, fails = [], [], [], {}, 0
+        esc, esc_cpu, ts, ts_cpu, tau_diff, normals, fails = [], [], [], [], [], {}, 0
         for _ in range(blocks):
             states, last_tau = [], None
             for _ in range(block_ticks):
                 st = world.state()
+                t0, c0 = time.perf_counter(), time.thread_time()
                 res = ctrl.step(st.q, st.v, st.time)
-                esc.append(res.solve_time)
+                esc.append(time.perf_counter() - t0)
+                esc_cpu.append(time.thread_time() - c0)
                 states.append((st.time, st.q, st.v))
                 last_tau = res.tau
                 world.step(res.tau)
             out = worker.ask({"states": states})
             ts += out["times"]
+            ts_cpu += out["cpu"]
             fails += out["fails"]
             tau_diff.append(float(np.sqrt(np.mean((out["tau"] - last_tau) ** 2))))
             normals = out["normal"]
@@ -136,6 +143,8 @@ def compare(loop, blocks: int, block_ticks: int) -> dict:
             "escher_median_ms": float(np.median(esc_ms)), "escher_p99_ms": float(np.percentile(esc_ms, 99)),
             "tsid_median_ms": float(np.median(ts_ms)), "tsid_p99_ms": float(np.percentile(ts_ms, 99)),
             "ratio": float(np.median(esc_ms) / np.median(ts_ms)),
+            "escher_cpu_median_ms": float(np.median(esc_cpu) * 1e3), "tsid_cpu_median_ms": float(np.median(ts_cpu) * 1e3),
+            "cpu_ratio": float(np.median(esc_cpu) / np.median(ts_cpu)),
             "ticks": len(esc), "blocks": blocks, "block_ticks": block_ticks,
             "escher_qp": {"variables": qp.nx, "rows": qp.m, "equality_rows": 6,
                           "solver": "OSQP (sparse ADMM)", "fallbacks": loop.fallbacks},
@@ -159,7 +168,9 @@ def print_report(r: dict) -> None:
     print(f"  TSID    median {r['tsid_median_ms']:.3f} ms  p99 {r['tsid_p99_ms']:.3f} ms   "
           f"({t['variables']} variables, {t['equality_rows']} equalities + {t['inequality_rows']} inequalities; "
           f"{t['solver']}; {t['failed_solves']} failed)")
-    print(f"  ratio escher/TSID (medians) {r['ratio']:.2f}")
+    print(f"  ratio escher/TSID (medians) {r['ratio']:.2f};  in CPU time of the ticking thread (less sensitive "
+          f"to other load): escher {r['escher_cpu_median_ms']:.3f} ms, TSID {r['tsid_cpu_median_ms']:.3f} ms, "
+          f"ratio {r['cpu_ratio']:.2f}")
     nf = ", ".join(f"{c} {f:.1f} N" for c, f in r["tsid_normal_forces_n"].items())
     print(f"  sanity: TSID's normal forces {nf} (robot weight {r['robot_weight_n']:.1f} N); "
           f"rms torque difference TSID - escher {r['tsid_minus_escher_tau_rms_nm']:.2f} N m")

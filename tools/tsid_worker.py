@@ -6,11 +6,12 @@ Protocol (pickle over stdin / the original stdout; everything TSID prints goes t
                         hand's force reference, task weights and gains, CoM and pelvis references)
   <- {"nVar", "nEq", "nIn", "versions"}
   -> {"states": [(t, q, v), ...]}   (escher's joint order; Pinocchio free-flyer convention)
-  <- {"times": [s, ...], "fails": n, "tau": [...], "normal": {contact: N}}   (per state)
+  <- {"times": [s, ...], "cpu": [s, ...], "fails": n, "tau": [...], "normal": {contact: N}}
   -> {"quit": True}
 
 One TSID tick = formulation.computeProblemData(t, q, v) (Pinocchio's update and every task and
-contact) + SolverHQuadProgFast.solve (eiquadprog) + getActuatorForces, timed with perf_counter.
+contact) + SolverHQuadProgFast.solve (eiquadprog) + getActuatorForces, timed with perf_counter
+(wall) and thread_time (CPU of this thread).
 """
 from __future__ import annotations
 
@@ -102,20 +103,21 @@ def build(s: dict):
 
 def run_states(ctx: dict, states) -> dict:
     form, solver = ctx["form"], ctx["solver"]
-    times, fails, tau, normal = [], 0, None, {}
+    times, cpu, fails, tau, normal = [], [], 0, None, {}
     for t, q, v in states:
         qp, vp = np.asarray(q)[ctx["perm_q"]], np.asarray(v)[ctx["perm_v"]]
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         hqp = form.computeProblemData(float(t), qp, vp)
         sol = solver.solve(hqp)
         tau = form.getActuatorForces(sol)
         times.append(time.perf_counter() - t0)
+        cpu.append(time.thread_time() - c0)
         fails += int(sol.status != 0)
     if tau is not None:
         tau = np.asarray(tau)[ctx["to_user"]]
         for c in ctx["contacts"]:
             normal[c.name] = float(c.getNormalForce(form.getContactForce(c.name, sol)))
-    return {"times": times, "fails": fails, "tau": tau, "normal": normal}
+    return {"times": times, "cpu": cpu, "fails": fails, "tau": tau, "normal": normal}
 
 
 def main() -> int:
