@@ -167,7 +167,7 @@ def bench_tick(args) -> dict:
         prof = cProfile.Profile()
     elif args.pyinstrument:
         import pyinstrument
-        prof = pyinstrument.Profiler(interval=0.0001)
+        prof = pyinstrument.Profiler(interval=0.0005)
     wall0 = time.perf_counter()
     for _ in range(args.ticks):
         st = world.state()
