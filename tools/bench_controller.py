@@ -51,8 +51,9 @@ def main() -> None:
     if args.compare_tsid:
         from tsid_compare import compare, print_report
         r = compare(hand_on_box_loop(), args.blocks, args.block_ticks)
-        print(json.dumps(r, indent=1) if args.json else "", end="\n" if args.json else "")
-        if not args.json:
+        if args.json:
+            print(json.dumps(r, indent=1))
+        else:
             print_report(r)
         return
     r = bench_tick(args)

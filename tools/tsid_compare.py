@@ -174,7 +174,3 @@ def print_report(r: dict) -> None:
     nf = ", ".join(f"{c} {f:.1f} N" for c, f in r["tsid_normal_forces_n"].items())
     print(f"  sanity: TSID's normal forces {nf} (robot weight {r['robot_weight_n']:.1f} N); "
           f"rms torque difference TSID - escher {r['tsid_minus_escher_tau_rms_nm']:.2f} N m")
-
-
-if __name__ == "__main__":
-    os.execv(sys.executable, [sys.executable, str(TOOLS / "bench_controller.py"), "--compare-tsid", *sys.argv[1:]])
