@@ -120,20 +120,18 @@ def bench_lockstep(sim_seconds: float, domain: int = 42) -> None:
 class TickSplit:
     """Wall time of each part of controller.step(), by wrapping the parts on the instances."""
 
-    PARTS = ("update", "tasks", "build", "osqp_update", "osqp_solve")
+    PARTS = ("update", "tasks", "build", "solve", "solver")
 
     def __init__(self, ctrl):
         self.t = {p: 0.0 for p in self.PARTS}
         self.per_tick = {p: [] for p in self.PARTS}
         self.restore = []
         self.wrap(ctrl.model, "update", "update")
-        for task in (ctrl._dcm, ctrl._angular, ctrl._pelvis, ctrl._posture,
-                     *ctrl._contact_tasks.values(), *ctrl._hand_tasks.values()):
+        for task in ctrl.tasks.values():
             self.wrap(task, "term", "tasks")
-        qp = ctrl._last_qp
+        self.qp = qp = ctrl.qp
         self.wrap(qp, "build", "build")
-        self.wrap(qp._solver, "update", "osqp_update")
-        self.wrap(qp._solver, "solve", "osqp_solve")
+        self.wrap(qp, "solve", "solve")
 
     def wrap(self, obj, name: str, part: str) -> None:
         fn = getattr(obj, name)
@@ -148,6 +146,8 @@ class TickSplit:
         self.restore.append((obj, name))
 
     def tick_done(self) -> None:
+        self.t["solver"] = self.qp.last_solve_time
+        self.t["solve"] -= self.qp.last_solve_time
         for p in self.PARTS:
             self.per_tick[p].append(self.t[p])
             self.t[p] = 0.0
@@ -161,7 +161,7 @@ def bench_tick(args) -> dict:
     loop = hand_on_box_loop()
     world, ctrl = loop.world, loop.ctrl
     split = TickSplit(ctrl)
-    ticks, iters = [], []
+    ticks, cpu, iters = [], [], []
     prof = None
     if args.profile:
         import cProfile
@@ -176,9 +176,10 @@ def bench_tick(args) -> dict:
             prof.enable()
         elif prof:
             prof.start()
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.thread_time()
         res = ctrl.step(st.q, st.v, st.time)
         ticks.append(time.perf_counter() - t)
+        cpu.append(time.thread_time() - c)
         if args.profile:
             prof.disable()
         elif prof:
@@ -191,23 +192,24 @@ def bench_tick(args) -> dict:
     ms = np.array(ticks) * 1e3
     parts = {p: np.array(v) * 1e3 for p, v in split.per_tick.items()}
     rest = ms - sum(parts.values())
-    qp = ctrl._last_qp
-    r = {"ticks": args.ticks, "variables": qp.nx, "rows": qp.m,
-         "median_ms": float(np.median(ms)), "p90_ms": float(np.percentile(ms, 90)),
+    qp = ctrl.qp
+    r = {"ticks": args.ticks, "variables": qp.nz, "rows": qp.m,
+         "median_ms": float(np.median(ms)), "cpu_median_ms": float(np.median(cpu) * 1e3),
+         "p90_ms": float(np.percentile(ms, 90)),
          "p99_ms": float(np.percentile(ms, 99)), "max_ms": float(ms.max()),
          "split_median_ms": {**{p: float(np.median(v)) for p, v in parts.items()}, "rest": float(np.median(rest))},
-         "osqp_iterations_median": int(np.median(iters)), "osqp_iterations_max": int(max(iters)),
+         "solver_iterations_median": int(np.median(iters)), "solver_iterations_max": int(max(iters)),
          "fallbacks": loop.fallbacks, "loop_real_time_factor": args.ticks * world.dt / wall}
     if not args.json:
         sm = r["split_median_ms"]
-        print(f"controller tick, two feet + right hand ({qp.nx} QP variables, {qp.m} constraints), "
+        print(f"controller tick, two feet + right hand ({qp.nz} QP variables, {qp.m} constraint rows), "
               f"{args.ticks} closed-loop ticks:")
-        print(f"  median {r['median_ms']:.3f} ms   p90 {r['p90_ms']:.3f} ms   p99 {r['p99_ms']:.3f} ms   "
+        print(f"  median {r['median_ms']:.3f} ms (CPU {r['cpu_median_ms']:.3f} ms)   p90 {r['p90_ms']:.3f} ms   p99 {r['p99_ms']:.3f} ms   "
               f"max {r['max_ms']:.3f} ms")
         print(f"  split (medians, ms): model update {sm['update']:.3f}, task terms {sm['tasks']:.3f}, "
-              f"QP build {sm['build']:.3f}, OSQP update {sm['osqp_update']:.3f}, OSQP solve {sm['osqp_solve']:.3f}, "
-              f"rest {sm['rest']:.3f};  OSQP iterations median {r['osqp_iterations_median']}, "
-              f"max {r['osqp_iterations_max']}")
+              f"QP build {sm['build']:.3f}, solver {sm['solver']:.3f} (+ {sm['solve']:.3f} around it), "
+              f"rest {sm['rest']:.3f};  solver iterations median {r['solver_iterations_median']}, "
+              f"max {r['solver_iterations_max']}")
         print(f"  fallbacks {loop.fallbacks}, real-time factor of controller + physics loop "
               f"{r['loop_real_time_factor']:.2f}")
     if args.profile:

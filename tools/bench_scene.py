@@ -11,11 +11,11 @@ This is the only module of tools/ that builds the simulator for a controller ben
 """
 from __future__ import annotations
 
+from escher_comms.hardware import EscherWorld
 from escher_core.control import MomentumController
 from escher_core.control.sim_loop import ClosedLoop
 from escher_core.model.names import hand
-from escher_core.sim.posture import HAND_ON_BOX
-from escher_core.sim.world import EscherWorld
+from escher_core.model.postures import HAND_ON_BOX
 
 HAND_SIDE = "right"
 HAND = hand(HAND_SIDE)            # right_hand
@@ -33,6 +33,6 @@ def hand_on_box_loop(physics_rate: float = 1000.0) -> ClosedLoop:
     loop.handover()
     ramp = int(round(0.4 / world.dt))
     loop.run(0.5, before_tick=lambda k: ctrl.set_contact_weights({HAND: min(1.0, (k + 1) / ramp)}))
-    ctrl.set_hand_wrench(HAND_SIDE, [0.0, 0.0, NORMAL_FORCE])
+    ctrl.set_hand_wrench(HAND, [0.0, 0.0, NORMAL_FORCE])
     loop.run(0.2)
     return loop

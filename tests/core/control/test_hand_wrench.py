@@ -1,4 +1,4 @@
-"""HandWrenchTask (tasks/hand_wrench.py): the palm's pyramid forces sum to the setpoint."""
+"""HandWrenchTask (tasks/hand_wrench.py): the palm's wrench (its pyramid forces summed) = the setpoint."""
 import numpy as np
 import pytest
 
@@ -27,18 +27,24 @@ def test_no_term_without_setpoint_or_while_the_hand_is_not_loaded(model, config,
     assert task.term(context(model, config, *moving_state, weights=LOADED)) is not None
 
 
-def test_term_maps_rho_to_the_palm_wrench(model, config, moving_state):
+def test_term_asks_the_palm_wrench_to_be_the_setpoint(model, config, moving_state):
+    """The term is on the palm's wrench variables (QpLayout: [f; m about the palm origin], palm
+    frame): its residual is the wrench of the palm's pyramid forces (eq. 3.8) minus the setpoint."""
     ctx = context(model, config, *moving_state, weights=LOADED)
     ctx.contacts["right_hand"].mu = 0.4
     task = _task(model, config)
     task.set([3.0, -1.0, 20.0], [0.1, 0.0, 0.0], scale=0.5)
     term = task.term(ctx)
-    np.testing.assert_array_equal(term.cols, ctx.layout.rho_cols("right_hand"))
-    # the map is eq. 3.8 in the palm frame: point forces of the mu = 0.4 pyramid, moments about the origin
+    np.testing.assert_array_equal(term.cols, ctx.layout.wrench_cols("right_hand"))
+    assert term.diagonal
+    # the palm wrench of some pyramid forces of the mu = 0.4 pyramid, moments about the palm origin
     rho = np.random.default_rng(2).uniform(0.0, 5.0, 16)
     points = model.contacts["right_hand"].points
     forces = pyr.point_forces(rho, pyr.pyramid_basis(0.4))
-    np.testing.assert_allclose(term.A @ rho, np.concatenate([forces.sum(0), np.cross(points, forces).sum(0)]),
+    wrench = np.concatenate([forces.sum(0), np.cross(points, forces).sum(0)])
+    x = np.zeros(ctx.layout.nx)
+    x[ctx.layout.wrench("right_hand")] = wrench
+    np.testing.assert_allclose(term.A * x[term.cols] - term.b, wrench - [3.0, -1.0, 20.0, 0.1, 0.0, 0.0],
                                atol=1e-12)
     np.testing.assert_array_equal(term.b, [3.0, -1.0, 20.0, 0.1, 0.0, 0.0])
     w = config.weights

@@ -38,6 +38,8 @@ def test_solution_satisfies_floating_base_dynamics_and_limits(box_state):
     np.testing.assert_allclose(gen[6:], res.tau, atol=0.02)
     assert np.all(np.abs(res.tau) <= m.effort_limits + 1e-9)
     assert all(np.all(rho >= -1e-6) for rho in res.rho.values())              # eq. 4.4
+    for c, rho in res.rho.items():      # the QP's wrench is one of rho >= 0 (eq. 3.8): inside its cone
+        np.testing.assert_allclose(res.wrench_maps[c] @ rho, res.wrenches[c], atol=1e-6)
     # eq. 3.11: joint limits over the horizon
     T = ctrl.config.limits.joint_horizon
     qT = q[7:] + T * v[6:] + 0.5 * T * T * res.qdd[6:]

@@ -35,8 +35,7 @@ def _hand_loop(scenario, posture, hand_max_force=None):
     assert world.ground_truth().palms["right"].in_contact, f"palm is not on the {scenario} support after the hold"
     loop.handover()
     loop.run(0.2)
-    # smooth loading of the hand contact over 1 s (motion manager's contact weight ramp)
-    loop.run(1.0, before_tick=lambda k: ctrl.set_contact_weights({"right_hand": (k + 1) / 1000.0}))
+    loop.ramp_contact("right_hand", 1.0)     # smooth loading over 1 s (the motion manager's ramp)
     return loop
 
 

@@ -28,7 +28,7 @@ PYRAMIDS: tuple[str, ...] = ("inner", "outer")
 _SIGNS = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
 
 
-def _check_mu(mu: float) -> float:
+def check_mu(mu: float) -> float:
     mu = float(mu)
     if not np.isfinite(mu) or mu < 0.0:
         raise ValueError(f"friction coefficient mu must be a finite number >= 0, got {mu!r}")
@@ -40,7 +40,7 @@ def pyramid_basis(mu: float, pyramid: str = "inner") -> np.ndarray:
 
     pyramid: "inner" (inscribed in the cone, the controller's) or "outer" (|f_x|, |f_y| <= mu f_n).
     """
-    mu = _check_mu(mu)
+    mu = check_mu(mu)
     if pyramid == "outer":
         mu *= np.sqrt(2.0)
     elif pyramid != "inner":

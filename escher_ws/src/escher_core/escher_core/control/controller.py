@@ -10,8 +10,8 @@
 
 Each tick the controller builds one TaskContext (model, QP layout of the loaded contacts, time,
 config, contacts) and asks every task of tasks.TASKS for its term (tasks/base.py: the interface);
-the QP (qp.py) sums them. The torques are tau = M_j qdd + h_j - J_c,j^T B rho (eq. 4.1, actuated
-rows) of the QP solution. A failed or inaccurate solve never returns garbage: the previous command
+the QP (qp.py) sums them. The torques are tau = M_j qdd + h_j - J_c,j^T w (eq. 4.1, actuated
+rows, w = G rho the contact wrenches) of the QP solution. A failed or inaccurate solve never returns garbage: the previous command
 is repeated for up to `fallback.hold_ticks` ticks, then a joint PD to the posture reference plus the
 joint rows of the gravity vector is sent; `res.fallback` and `res.message` say so.
 """
@@ -139,16 +139,18 @@ class MomentumController:
         qp = self._qps.get(contacts)
         if qp is None:
             cfg, L = self.config, self.config.limits
-            layout = QpLayout(self.model.nv, contacts)
-            cost_cols = [c for task in self.tasks.values() if (c := task.columns(layout)) is not None]
-            qp = WholeBodyQP(self.model, contacts, cost_cols,
+            qp = WholeBodyQP(self.model, contacts,
                              lambda_qdd=cfg.weights.lambda_qdd, lambda_rho=cfg.weights.lambda_rho,
                              max_force={c: self.contacts[c].max_force for c in contacts},
-                             joint_horizon=L.joint_horizon, qdd_max=L.qdd_max,
-                             eps_abs=cfg.qp.eps_abs, eps_rel=cfg.qp.eps_rel, max_iter=cfg.qp.max_iter,
-                             polish=cfg.qp.polish, max_violation=cfg.qp.max_violation)
+                             joint_horizon=L.joint_horizon, qdd_max=L.qdd_max, max_violation=cfg.qp.max_violation,
+                             max_iter=cfg.qp.max_iter, primal_tol=cfg.qp.eps_abs)
             self._qps[contacts] = qp
         return qp
+
+    @property
+    def qp(self) -> WholeBodyQP | None:
+        """The QP of the last tick (benchmarks read its sizes and problem())."""
+        return self._last_qp
 
     def step(self, q, v, t: float) -> ControllerResult:
         """One control tick at state (q, v) (model conventions) and time t (s)."""
@@ -160,10 +162,7 @@ class MomentumController:
         contacts = contact_set.active(self.contacts)
         if not contacts:
             return self._fallback(t0, "no contact is available: joint PD fallback", "no_contacts", np.inf)
-        qp = self._qp_for(contacts)
-        if self._last_qp is not None and self._last_qp is not qp:
-            qp.warm_start_from(self._last_qp)
-        self._last_qp = qp
+        qp = self._last_qp = self._qp_for(contacts)
         ctx = self._context(t, qp.layout)
         terms = [term for task in self.tasks.values() if (term := task.term(ctx)) is not None]
         qp.build(terms, {c: self.contacts[c].mu for c in contacts}, {c: self.contacts[c].weight for c in contacts})
@@ -171,17 +170,16 @@ class MomentumController:
         if not sol.ok:
             return self._fallback(t0, f"QP {sol.status}, constraint violation {sol.max_violation:.3g}: "
                                   "fallback", sol.status, sol.max_violation, sol.iterations)
-        res = ControllerResult(np.zeros(m.nj), True, False, sol.status, "ok", 0.0, sol.max_violation,
-                               sol.iterations, sol.x[:m.nv].copy(), list(contacts))
+        res = ControllerResult(np.clip(sol.tau, -m.effort_limits, m.effort_limits), True, False, sol.status, "ok",
+                               0.0, sol.max_violation, sol.iterations, sol.x[:m.nv], list(contacts))
         for c in contacts:
-            rho = sol.x[qp.layout.rho(c)]
-            res.rho[c] = rho.copy()
-            res.wrenches[c] = self.contacts[c].local_map() @ rho
-            res.world_forces[c] = m.contact_pose[c][1] @ res.wrenches[c][:3]
-            res.friction[c] = self.contacts[c].mu
-        res.tau = np.clip(qp.generalized_forces()[6:], -m.effort_limits, m.effort_limits)
+            contact = self.contacts[c]
+            res.wrenches[c] = w = sol.x[qp.layout.wrench(c)]
+            res.world_forces[c] = m.contact_pose[c][1] @ w[:3]
+            res.friction[c] = contact.mu
+            res.wrench_maps[c] = contact.local_map()
         self._fill_state(res)
-        self._last_tau = res.tau.copy()
+        self._last_tau = res.tau
         self._fail_count = 0
         res.solve_time = time.perf_counter() - t0
         return res

@@ -1,260 +1,237 @@
-"""The whole-body QP of the momentum controller (thesis eq. 3.9-3.13, 4.3-4.5), solved by OSQP.
+"""The whole-body QP of the momentum controller (thesis eq. 3.9-3.13, 4.1-4.5), solved by DAQP.
 
-Variable x = [qdd (nv = 44); rho (16 per contact: 4 corner points x 4 pyramid basis vectors)].
+The tasks see x = [qdd (nv = 44); w_c (6 per loaded contact)], where w_c = [f; m about the contact
+frame origin] is the contact's wrench in its own frame. The thesis' variables are the 16 rho of
+each contact (4 corners x 4 pyramid basis vectors, w_c = G_c rho_c, eq. 3.8); the rho >= 0 of
+eq. 4.4 is the same set as H_c w_c <= 0, the 16 faces of the contact wrench cone
+(escher_core/contact/wrench_cone.py), so the wrench form is an exact reformulation with 10 fewer
+variables per contact.
 
-Constraints (rows of A, l <= A x <= u):
-- floating-base dynamics (6 rows, equality): M_b qdd + h_b = J_c,b^T B rho  -- the first six rows
-  of eq. 4.1, equivalent to the centroidal dynamics eq. 4.3;
-- torque limits (nj rows, eq. 3.12): -tau_max <= M_j qdd + h_j - J_c,j^T B rho <= tau_max;
-- contact availability and maximum total force (one row per contact): sum(rho_c) <= w_c F_max,c
-  (w_c in [0, 1] from the motion manager; sum(rho) bounds |f| since the basis vectors are unit);
-- unilaterality (eq. 4.4): rho >= 0;
-- joint position limits over a horizon T (eq. 3.11): q_lo <= q + T qdot + T^2/2 qdd <= q_hi.
+The floating-base rows of eq. 4.1, M_b qdd + h_b = sum_c J_c,b^T Ad_c w_c (equivalent to the
+centroidal dynamics eq. 4.3), are solved for the base acceleration: qdd_b = E z + e with the
+solver's variable z = [qdd_j (nj); w] (the 6 x 6 M_bb is the whole robot's inertia: always
+invertible). What remains, on z:
+- torque limits (eq. 3.12): -tau_max <= C_tau z + c_tau <= tau_max (nj rows);
+- the contact wrench cones: H_c w_c <= 0 (16 rows per contact);
+- joint position limits over a horizon T (eq. 3.11), bounds on qdd_j:
+  q_lo <= q + T qdot + T^2/2 qdd_j <= q_hi;
+- contact availability and force limit, bounds on f_z: 0 <= f_z <= a_c F_max,c / sqrt(1 + mu^2)
+  (that is sum(rho_c) <= a_c F_max,c, as every basis vector has normal part 1 / sqrt(1 + mu^2)).
 
-Costs: sum of the tasks' weighted least-squares terms + lambda_qdd |qdd|^2 + lambda_rho |rho|^2
-(eq. 3.9).  The sparsity of P and A is fixed at construction (structural zeros of M and of the
-contact Jacobians, the tasks' column sets); every tick only the values change (OSQP update,
-warm start).
+Cost: the tasks' weighted least-squares terms + lambda_qdd |qdd|^2 + lambda_rho |rho|^2 (eq. 3.9),
+the last as the cost of the least-norm rho giving w_c: lambda_rho w_c^T (G_c G_c^T)^-1 w_c.
+DAQP (dual active set, exact) solves the dense 56-variable problem of two feet and a hand, from
+scratch every tick.
 """
 from __future__ import annotations
 
 import time
 from dataclasses import dataclass
 
+import daqp
 import numpy as np
-import osqp
-import scipy.sparse as sp
+from scipy.linalg.lapack import dposv
 
-from escher_core.contact.pyramid import N_BASIS, pyramid_basis
+from escher_core.contact.pyramid import contact_wrench_matrix, pyramid_basis
+from escher_core.contact.wrench_cone import N_FACES, wrench_cone_faces
 from escher_core.control.tasks.base import CostTerm, QpLayout
 
-INF = 1e30
+NB = 6                     # floating-base coordinates of qdd, eliminated
+EQUALITY = 5               # DAQP sense: active and immutable
+OK_EXITFLAGS = (1, 2)      # DAQP: optimal, soft optimal
+RIDGE = 1e-9               # added to G G^T before inverting (a frictionless contact has rank 3)
 
 
 @dataclass
 class QpSolution:
-    x: np.ndarray
+    x: np.ndarray            # [qdd; w] in the layout
     status: str
     ok: bool                 # solved and within the accepted constraint violation
     iterations: int
-    max_violation: float     # largest residual of l <= A x <= u (N, N m, rad/s^2)
-    solve_time: float        # s, OSQP only
+    max_violation: float     # largest residual of the constraints (N m, N, rad/s^2)
+    solve_time: float        # s, the solver only
+    tau: np.ndarray | None = None   # (nj,) N m, M_j qdd + h_j - J_j^T w (unclipped)
 
 
-def _csc_pattern(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(rows, cols, indptr) of a boolean mask in CSC order."""
-    cols, rows = np.nonzero(mask.T)
-    indptr = np.zeros(mask.shape[1] + 1, dtype=np.int64)
-    np.add.at(indptr, cols + 1, 1)
-    return rows, cols, np.cumsum(indptr)
+class ContactCone:
+    """A contact's constant data for one mu: cone faces and the rho cost of its wrench."""
+
+    def __init__(self, points: np.ndarray, mu: float, lambda_rho: float):
+        self.mu = float(mu)
+        self.faces = wrench_cone_faces(points, mu)
+        G = contact_wrench_matrix(points, pyramid_basis(mu), np.zeros(3))
+        self.cost = lambda_rho * np.linalg.inv(G @ G.T + RIDGE * np.eye(6))
+        self.normal_scale = 1.0 / np.sqrt(1.0 + self.mu * self.mu)   # f_z per unit of sum(rho)
 
 
 class WholeBodyQP:
-    """Fixed-structure QP for one set of contacts."""
+    """The QP for one set of loaded contacts (its sizes fixed; values change every tick)."""
 
-    def __init__(self, model, contacts: tuple[str, ...], cost_columns, *, lambda_qdd: float,
-                 lambda_rho: float, max_force: dict[str, float], joint_horizon: float,
-                 qdd_max: float, eps_abs: float = 1e-5, eps_rel: float = 1e-5,
-                 max_iter: int = 4000, polish: bool = False, max_violation: float = 1e-2):
-        self.model = model
-        self.layout = L = QpLayout(model.nv, contacts, n_points=4)
-        nv, nj, nc = model.nv, model.nj, len(contacts)
+    def __init__(self, model, contacts: tuple[str, ...], *, lambda_qdd: float, lambda_rho: float,
+                 max_force: dict[str, float], joint_horizon: float, qdd_max: float,
+                 max_violation: float = 1e-2, max_iter: int = 4000, primal_tol: float = 1e-6):
         for c in contacts:
             if c not in model.contacts:
                 raise ValueError(f"unknown contact {c!r}; known: {model.contact_names}")
-            if model.contacts[c].points.shape[0] * N_BASIS != L.n_rho_per_contact:
-                raise ValueError(f"contact {c!r} must have 4 corner points")
+        self.model = model
+        self.layout = L = QpLayout(model.nv, contacts)
         self.contacts = tuple(contacts)
-        self.nx = L.nx
+        nv, nj, nc = model.nv, model.nj, len(contacts)
+        self.nx, self.nz = L.nx, L.nx - NB
+        nz = self.nz
         self.lambda_qdd, self.lambda_rho = float(lambda_qdd), float(lambda_rho)
-        self.max_force = dict(max_force)
+        self.max_force = [float(max_force[c]) for c in contacts]
         self.T = float(joint_horizon)
         self.qdd_max = float(qdd_max)
         self.max_violation = float(max_violation)
-        self.support = {c: model.jacobian_support(c) for c in contacts}
-
-        # ---- cost pattern (upper triangle)
-        pm = np.eye(self.nx, dtype=bool)
-        for cols in cost_columns:
-            cols = np.asarray(cols)
-            pm[np.ix_(cols, cols)] = True
-        pm = np.triu(pm)
-        self._pr, self._pc, p_indptr = _csc_pattern(pm)
-        self._P = np.zeros((self.nx, self.nx))
-        self._q = np.zeros(self.nx)
-        self._reg = np.concatenate([np.full(nv, self.lambda_qdd), np.full(L.n_rho, self.lambda_rho)])
-
-        # ---- constraint pattern
-        self.r_force = nv
-        self.r_rho = nv + nc
-        self.r_qdd = self.r_rho + L.n_rho
-        self.m = self.r_qdd + nj
-        am = np.zeros((self.m, self.nx), dtype=bool)
-        am[0:nv, 0:nv] = model.mass_matrix_pattern()
-        self._A = np.zeros((self.m, self.nx))
-        for i, c in enumerate(contacts):
-            rc = L.rho_cols(c)
-            am[np.ix_(self.support[c], rc)] = True
-            am[self.r_force + i, rc] = True
-            self._A[self.r_force + i, rc] = 1.0
-        am[self.r_rho:self.r_qdd, nv:] = np.eye(L.n_rho, dtype=bool)
-        self._A[self.r_rho:self.r_qdd, nv:] = np.eye(L.n_rho)
-        am[self.r_qdd:, 6:nv] = np.eye(nj, dtype=bool)
-        self._A[self.r_qdd:, 6:nv] = np.eye(nj)
-        self._ar, self._ac, a_indptr = _csc_pattern(am)
-        self._l = np.zeros(self.m)
-        self._u = np.zeros(self.m)
-        self._l[self.r_rho:self.r_qdd] = 0.0
-        self._u[self.r_rho:self.r_qdd] = INF
-        self._l[self.r_force:self.r_rho] = 0.0
-        self._p_struct = (p_indptr, pm.sum())
-        self._a_struct = (a_indptr, am.sum())
-        self._settings = dict(eps_abs=eps_abs, eps_rel=eps_rel, max_iter=int(max_iter), polishing=bool(polish),
-                              warm_starting=True, verbose=False, adaptive_rho_interval=25,
-                              check_termination=10)
-        self._solver = None
-        self._x0 = None
-        self._restore_iter = False
-        self.last_solve_time = 0.0
+        self._settings = dict(iter_limit=int(max_iter), primal_tol=float(primal_tol))
+        self.m = NB + nj + N_FACES * nc            # constraint rows (base dynamics included)
+        self._cones: list[ContactCone | None] = [None] * nc
+        # [M | -J_c^T Ad_c | h]: the generalized force of x is D[:, :nx] x + h
+        self._D = np.zeros((nv, self.nx + 1))
+        self._w = [L.wrench(c) for c in contacts]
+        # solver rows: nj torque rows, then 16 cone rows per contact; bounds on every z first
+        self._A = np.zeros((nj + N_FACES * nc, nz))
+        self._bu, self._bl = np.full(nz + self._A.shape[0], np.inf), np.full(nz + self._A.shape[0], -np.inf)
+        self._ub, self._hi = self._bu[:nz], self._bu[nz:]
+        self._lb, self._lo = self._bl[:nz], self._bl[nz:]
+        self._hi[nj:] = 0.0
+        self._fz = np.array([s.start - NB + 2 for s in self._w])
+        self._lb[self._fz] = 0.0
+        self._sense = np.zeros(nz + self._A.shape[0], dtype=np.int32)
+        self._held = False                          # a joint limit turned into an equality
+        self._reg_rows = np.hstack([np.sqrt(self.lambda_qdd) * np.eye(NB), np.zeros((NB, self.nx + 1 - NB))])
+        self._limit_scale = (2.0 / (self.T * self.T), 2.0 / self.T)
         self.last_x: np.ndarray | None = None
-        self._G = {c: np.zeros((6, L.n_rho_per_contact)) for c in contacts}
-        self._jtg_ix = {c: np.ix_(self.support[c], L.rho_cols(c)) for c in contacts}
-        self._force_row = {c: self.r_force + i for i, c in enumerate(contacts)}
-        self._diag = np.diag_indices(self.nx)
-        self._term_ix: dict[bytes, tuple] = {}
-        self._basis_cache: dict[float, np.ndarray] = {}
-
-    # ------------------------------------------------------------------ helpers
-    def _basis(self, mu: float) -> np.ndarray:
-        b = self._basis_cache.get(mu)
-        if b is None:
-            if len(self._basis_cache) > 64:   # mu changes at run time (estimator): keep it small
-                self._basis_cache.clear()
-            b = self._basis_cache[mu] = pyramid_basis(mu)
-        return b
-
-    def world_wrench_map(self, contact: str, mu: float) -> np.ndarray:
-        """G (6, 16): [force; moment about the contact frame origin] in world axes = G @ rho.
-
-        Computed from the model's last update() (build() fills them each tick).
-        """
-        model = self.model
-        p, R = model.contact_pose[contact]
-        Bw = R @ self._basis(mu)                                   # (3, 4)
-        r = model.contacts[contact].points @ R.T                   # (4, 3), from the frame origin
-        G = self._G[contact]
-        n = r.shape[0]
-        G[0:3].reshape(3, n, N_BASIS)[:] = Bw[:, None, :]
-        # moment of basis vector m at point i: r_i x B_m (written out: np.cross is slow for this)
-        rx, ry, rz = r[:, 0:1], r[:, 1:2], r[:, 2:3]               # (4, 1)
-        bx, by, bz = Bw[0:1], Bw[1:2], Bw[2:3]                     # (1, 4)
-        G[3] = (ry * bz - rz * by).reshape(-1)
-        G[4] = (rz * bx - rx * bz).reshape(-1)
-        G[5] = (rx * by - ry * bx).reshape(-1)
-        return G
+        self.last_solve_time = 0.0
 
     # ------------------------------------------------------------------ one tick
+    def cone(self, i: int, mu: float) -> ContactCone:
+        """Faces and cost of contact i at friction mu (recomputed only when mu changes)."""
+        cone = self._cones[i]
+        if cone is None or cone.mu != mu:
+            c = self.contacts[i]
+            cone = self._cones[i] = ContactCone(self.model.contacts[c].points, mu, self.lambda_rho)
+            r = self.model.nj + N_FACES * i
+            self._A[r:r + N_FACES] = 0.0
+            s = self._w[i]
+            self._A[r:r + N_FACES, s.start - NB:s.stop - NB] = cone.faces
+        return cone
+
     def build(self, terms: list[CostTerm], mu: dict[str, float], availability: dict[str, float]) -> None:
-        """Fill P, q, A, l, u from the model's last update() and the task terms."""
-        model, L = self.model, self.layout
-        nv = model.nv
-        P, qv = self._P, self._q
-        P[:] = 0.0
-        qv[:] = 0.0
-        P[self._diag] = self._reg
-        for t in terms:
-            w = t.weight
-            if t.diagonal:
-                aw = t.A * w
-                P[t.cols, t.cols] += t.A * aw
-                qv[t.cols] -= aw * t.b
-                continue
-            Aw = t.A * w[:, None] if np.ndim(w) else t.A * w
-            c0, n = int(t.cols[0]), t.cols.size
-            if int(t.cols[-1]) - c0 == n - 1:          # contiguous columns: plain slices
-                P[c0:c0 + n, c0:c0 + n] += t.A.T @ Aw
-                qv[c0:c0 + n] -= Aw.T @ t.b
-            else:
-                key = t.cols.tobytes()
-                ix = self._term_ix.get(key)
-                if ix is None:
-                    ix = self._term_ix[key] = np.ix_(t.cols, t.cols)
-                P[ix] += t.A.T @ Aw
-                qv[t.cols] -= Aw.T @ t.b
-        # constraints
-        A, l, u = self._A, self._l, self._u
-        A[0:nv, 0:nv] = model.M
-        for c in self.contacts:
-            G = self.world_wrench_map(c, mu[c])
-            s = self.support[c]
-            A[self._jtg_ix[c]] = -(model.contact_J[c][:, s].T @ G)
-            u[self._force_row[c]] = max(0.0, min(1.0, availability[c])) * self.max_force[c]
-        h = model.h
-        l[0:6] = -h[0:6]
-        u[0:6] = -h[0:6]
+        """The solver's problem on z from the model's last update() and the task terms."""
+        model = self.model
+        nv, nj = model.nv, model.nj
+        D = self._D
+        D[:, :nv] = model.M
+        D[:, -1] = model.h
+        for c, s in zip(self.contacts, self._w):
+            JT = model.contact_J[c].T                      # (nv, 6), world axes at the frame origin
+            R = model.contact_pose[c][1]
+            np.matmul(JT[:, :3], R, out=D[:, s.start:s.start + 3])
+            np.matmul(JT[:, 3:], R, out=D[:, s.start + 3:s.stop])
+        D[:, nv:-1] *= -1.0
+        # base rows: M_bb qdd_b + D_bz z + h_b = 0  ->  qdd_b = E z + e, [E | e] = -M_bb^-1 [D_bz | h_b]
+        _, Ee, info = dposv(D[:NB, :NB], D[:NB, NB:])
+        if info != 0:
+            raise ValueError(f"the base inertia M_bb is not positive definite (LAPACK dposv info {info})")
+        Ee *= -1.0
+        self._Ee = Ee
+        # generalized joint forces: tau = [D_jz | h_j] [z; 1] + D_jb [E | e] [z; 1]
+        tau_map = D[NB:, NB:] + D[NB:, :NB] @ Ee
+        self._A[:nj] = tau_map[:, :-1]
+        self._c_tau = c_tau = tau_map[:, -1]
         tau_max = model.effort_limits
-        l[6:nv] = -tau_max - h[6:]
-        u[6:nv] = tau_max - h[6:]
-        T = self.T
-        q, v = model.q[7:], model.v[6:]
-        lo = 2.0 * (model.lower_limits - q - T * v) / (T * T)
-        hi = 2.0 * (model.upper_limits - q - T * v) / (T * T)
-        l[self.r_qdd:] = np.clip(lo, -self.qdd_max, self.qdd_max)
-        u[self.r_qdd:] = np.clip(hi, -self.qdd_max, self.qdd_max)
-        bad = l[self.r_qdd:] > u[self.r_qdd:]
-        if np.any(bad):   # only possible when a joint is far outside its limits: allow no push outward
-            u[self.r_qdd:][bad] = l[self.r_qdd:][bad] = np.where(lo[bad] > 0, self.qdd_max, -self.qdd_max)
+        np.subtract(-tau_max, c_tau, out=self._lo[:nj])
+        np.subtract(tau_max, c_tau, out=self._hi[:nj])
+        self._cost(terms, Ee)
+        self._bounds()
+        for i, (c, s) in enumerate(zip(self.contacts, self._w)):
+            cone = self.cone(i, mu[c])
+            zs = slice(s.start - NB, s.stop - NB)
+            self._H[zs, zs] += cone.cost
+            self._ub[self._fz[i]] = max(0.0, min(1.0, availability[c])) * self.max_force[i] * cone.normal_scale
+
+    def _cost(self, terms: list[CostTerm], Ee: np.ndarray) -> None:
+        """H, f of 1/2 z^T H z + f^T z = the terms' sum of w |A x - b|^2 / 2 + regularisation, with
+        x = [E z + e; z]: each term's rows [sqrt(w) A | -sqrt(w) b] on [x; 1], stacked."""
+        rows, dense, diagonal = 0, [], []
+        for t in terms:
+            sw = np.sqrt(t.weight)
+            cols = t.cols
+            if t.diagonal and cols[0] >= NB:                # a diagonal on z's own columns
+                a = t.A * sw
+                diagonal.append((cols[0] - NB, cols.size, a * a, a * (t.b * sw)))
+                continue
+            A = np.diag(t.A) if t.diagonal else t.A
+            dense.append((rows, cols, A * sw[:, None] if np.ndim(sw) else A * sw, t.b * sw))
+            rows += A.shape[0]
+        S = np.empty((rows + NB, self.nx + 1))
+        S[rows:] = self._reg_rows                         # lambda_qdd |qdd_b|^2
+        S[:rows] = 0.0
+        for r, cols, Aw, bw in dense:
+            n = Aw.shape[0]
+            c0 = cols[0]
+            if cols[-1] - c0 == cols.size - 1:            # contiguous columns: a plain slice
+                S[r:r + n, c0:c0 + cols.size] = Aw
+            else:
+                S[r:r + n, cols] = Aw
+            S[r:r + n, -1] = -bw
+        Sz = S[:, NB:] + S[:, :NB] @ Ee                   # [S_z + S_b E | S_b e - b]
+        Haug = Sz.T @ Sz
+        nz = self.nz
+        self._H = H = np.ascontiguousarray(Haug[:nz, :nz])
+        self._f = f = Haug[:nz, nz].copy()
+        Hd = H.reshape(-1)[::nz + 1]                      # the diagonal, as a view
+        Hd[:self.model.nj] += self.lambda_qdd
+        for z0, n, dh, df in diagonal:
+            Hd[z0:z0 + n] += dh
+            f[z0:z0 + n] -= df
+
+    def _bounds(self) -> None:
+        """Joint position limits over the horizon T as bounds on qdd_j (eq. 3.11)."""
+        model = self.model
+        nj = model.nj
+        a, b = self._limit_scale
+        bv = b * model.v[NB:]
+        lo, hi = self._lb[:nj], self._ub[:nj]
+        np.subtract(a * (model.lower_limits - model.q[7:]), bv, out=lo)
+        np.subtract(a * (model.upper_limits - model.q[7:]), bv, out=hi)
+        qm = self.qdd_max
+        np.clip(lo, -qm, qm, out=lo)
+        np.clip(hi, -qm, qm, out=hi)
+        bad = lo > hi
+        if bad.any():   # only possible when a joint is far outside its limits: allow no push outward
+            lo[bad] = hi[bad] = np.where(lo[bad] > 0, qm, -qm)
+            self._sense[:nj] = np.where(bad, EQUALITY, 0)
+            self._held = True
+        elif self._held:
+            self._sense[:nj] = 0
+            self._held = False
 
     def solve(self) -> QpSolution:
-        Px = self._P[self._pr, self._pc]
-        Ax = self._A[self._ar, self._ac]
         t0 = time.perf_counter()
-        if self._solver is None:
-            P = sp.csc_matrix((Px, self._pr, self._p_struct[0]), shape=(self.nx, self.nx))
-            A = sp.csc_matrix((Ax, self._ar, self._a_struct[0]), shape=(self.m, self.nx))
-            self._solver = osqp.OSQP()
-            cold = self._x0 is None
-            settings = dict(self._settings)
-            if cold:   # no previous solution to start from: give the very first solve more room
-                settings["max_iter"] = 20 * settings["max_iter"]
-            self._solver.setup(P, self._q, A, self._l, self._u, **settings)
-            if not cold:
-                self._solver.warm_start(x=self._x0)
-                self._x0 = None
-            self._restore_iter = cold
-        else:
-            self._solver.update(q=self._q, l=self._l, u=self._u, Px=Px, Ax=Ax)
-        res = self._solver.solve(raise_error=False)
+        z, _, flag, info = daqp.solve(self._H, self._f, self._A, self._bu, self._bl, self._sense,
+                                       **self._settings)
         dt = time.perf_counter() - t0
         self.last_solve_time = dt
-        if self._restore_iter:
-            self._solver.update_settings(max_iter=self._settings["max_iter"])
-            self._restore_iter = False
-        x = np.array(res.x, dtype=float)
-        status = str(res.info.status)
-        if x.shape != (self.nx,) or not np.all(np.isfinite(x)):
-            return QpSolution(np.zeros(self.nx), status, False, int(res.info.iter), np.inf, dt)
+        status = "solved" if flag in OK_EXITFLAGS else f"daqp exitflag {flag}"
+        if flag not in OK_EXITFLAGS or not np.all(np.isfinite(z)):
+            return QpSolution(np.zeros(self.nx), status, False, int(info.get("iterations", 0)), np.inf, dt)
+        nz = self.nz
+        r = np.empty(self._bu.size)
+        r[:nz] = z
+        np.matmul(self._A, z, out=r[nz:])
+        viol = max(0.0, float((self._bl - r).max()), float((r - self._bu).max()))
+        x = np.empty(self.nx)
+        x[:NB] = self._Ee[:, :-1] @ z + self._Ee[:, -1]
+        x[NB:] = z
         self.last_x = x
-        self.last_Ax = r = self._A @ x
-        viol = float(max(0.0, np.max(self._l - r), np.max(r - self._u)))
-        ok = res.info.status_val in (1, 2) and viol <= self.max_violation
-        return QpSolution(x, status, ok, int(res.info.iter), viol, dt)
+        tau = r[nz:nz + self.model.nj] + self._c_tau
+        return QpSolution(x, status, viol <= self.max_violation, int(info["iterations"]), viol, dt, tau)
 
-    def generalized_forces(self) -> np.ndarray:
-        """M qdd + h - J_c^T B rho (nv,) of the last solution: 0 on the base rows, tau on the joints."""
-        return self.last_Ax[:self.model.nv] + self.model.h
-
-    def warm_start_from(self, other: "WholeBodyQP") -> None:
-        """Start the next solve from another QP's last solution (qdd, and rho of shared contacts)."""
-        if other.last_x is None:
-            return
-        x0 = np.zeros(self.nx)
-        nv = self.model.nv
-        x0[:nv] = other.last_x[:nv]
-        for c in self.contacts:
-            if c in other.contacts:
-                x0[self.layout.rho(c)] = other.last_x[other.layout.rho(c)]
-        if self._solver is None:
-            self._x0 = x0
-        else:
-            self._solver.warm_start(x=x0)
+    def problem(self) -> dict:
+        """The last built problem on z (tools/qp_solvers.py): min 1/2 z'Hz + f'z subject to
+        bl <= [z; A z] <= bu (bounds on every z first); x = [E z + e; z]; tau = A[:nj] z + c_tau."""
+        return dict(H=self._H.copy(), f=self._f.copy(), A=self._A.copy(), bu=self._bu.copy(), bl=self._bl.copy(),
+                    sense=self._sense.copy(), Ee=self._Ee.copy(), c_tau=self._c_tau.copy(), nj=self.model.nj)

@@ -4,6 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.optimize import nnls
 
 
 @dataclass
@@ -20,10 +21,17 @@ class ControllerResult:
     contacts: list[str] = field(default_factory=list)
     wrenches: dict = field(default_factory=dict)     # contact -> (6,) [f; m about the frame origin], contact frame
     world_forces: dict = field(default_factory=dict)  # contact -> (3,) N, world
-    rho: dict = field(default_factory=dict)          # contact -> (16,)
     friction: dict = field(default_factory=dict)     # contact -> mu
+    wrench_maps: dict = field(default_factory=dict)  # contact -> G (6, 16): wrench = G rho (eq. 3.8)
     com: np.ndarray = field(default_factory=lambda: np.zeros(3))
     vcom: np.ndarray = field(default_factory=lambda: np.zeros(3))
     dcm: np.ndarray = field(default_factory=lambda: np.zeros(3))
     dcm_ref: np.ndarray = field(default_factory=lambda: np.zeros(3))
     vrp: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+    @property
+    def rho(self) -> dict[str, np.ndarray]:
+        """contact -> (16,) pyramid coefficients giving its wrench (eq. 3.8): rho >= 0 with
+        G rho = w up to the returned residual's size (the QP solved for w inside the cone of the
+        rho >= 0; this recovers one rho of it by non-negative least squares, on request only)."""
+        return {c: nnls(G, self.wrenches[c])[0] for c, G in self.wrench_maps.items()}

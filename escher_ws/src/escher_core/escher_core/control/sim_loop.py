@@ -4,6 +4,7 @@
     loop.hold(0.3)                 # joint hold (stand-prep), then
     loop.handover()                # the controller takes over, holding the current CoM
     loop.run(2.0, on_tick=...)     # control at the physics rate (one QP per physics step)
+    loop.ramp_contact("right_hand", 1.0)   # a contact's weight ramped 0 -> 1
 """
 from __future__ import annotations
 
@@ -53,6 +54,12 @@ class ClosedLoop:
             if on_tick is not None:
                 on_tick(k, res)
         return res
+
+    def ramp_contact(self, contact: str, duration: float) -> None:
+        """Load `contact` smoothly: its weight from 1/n to 1 over `duration` s of control (the motion
+        manager's contact weight ramp, the force-limit ramp of a contact switching on)."""
+        n = int(round(duration / self.world.dt))
+        self.run(duration, before_tick=lambda k: self.ctrl.set_contact_weights({contact: (k + 1) / n}))
 
     def com(self) -> np.ndarray:
         return self.world.ground_truth().com

@@ -15,6 +15,7 @@ J_dot v (classical acceleration at zero qdd).
 """
 from __future__ import annotations
 
+import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
@@ -100,6 +101,8 @@ class RobotModel:
             fid = m.getFrameId(frame)
             self.contacts[name] = ContactGeometry(name, frame, fid, self._corner_points(fid, links))
         self.contact_names = list(self.contacts)
+        self._frame_ids = [(name, c.frame_id) for name, c in self.contacts.items()]
+        self._zero_v = np.zeros(self.nv)
         self._updated = False
         # does computeAllTerms fill both triangles of M (version-dependent)?
         qr = pin.randomConfiguration(m, -np.ones(m.nq), np.ones(m.nq))
@@ -180,15 +183,18 @@ class RobotModel:
         return q
 
     def check_state(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(q with its quaternion normalised, v) as float vectors; ValueError for a wrong size, a
+        non-finite entry or a quaternion norm off 1 by more than 1e-3 (nothing changed then)."""
         q = np.asarray(q, dtype=float).reshape(-1)
         v = np.asarray(v, dtype=float).reshape(-1)
         if q.shape != (self.nq,):
             raise ValueError(f"q must have {self.nq} entries ([pos 3, quat xyzw 4, joints {self.nj}]), got {q.shape[0]}")
         if v.shape != (self.nv,):
             raise ValueError(f"v must have {self.nv} entries ([v_base 3, w_base 3, qdot {self.nj}]), got {v.shape[0]}")
-        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+        if not math.isfinite(q.sum() + v.sum()):      # a nan or inf anywhere makes the sum non-finite
             raise ValueError("q and v must be finite")
-        nrm = np.linalg.norm(q[3:7])
+        quat = q[3:7]
+        nrm = math.sqrt(quat @ quat)
         if abs(nrm - 1.0) > 1e-3:
             raise ValueError(f"base quaternion (x y z w) must have unit norm, got norm {nrm:.4f}")
         q = q.copy()
@@ -206,7 +212,7 @@ class RobotModel:
         else:
             qp, vp = q[self._q_from_user], v[self._v_from_user]
         pin.computeAllTerms(m, d, qp, vp)                 # M (upper), nle, J, com, vcom, Ag, hg
-        pin.computeCentroidalMomentumTimeVariation(m, d, qp, vp, np.zeros(self.nv))  # dhg = Adot v, a = 0
+        pin.computeCentroidalMomentumTimeVariation(m, d, qp, vp, self._zero_v)  # dhg = Adot v, a = 0
         pin.updateFramePlacements(m, d)
         idx = None if self._identity_order else self._v_to_user
         M = d.M.copy() if self._m_full else np.triu(d.M) + np.triu(d.M, 1).T
@@ -215,21 +221,20 @@ class RobotModel:
         self.com = d.com[0].copy()
         self.vcom = d.vcom[0].copy()
         self.A = d.Ag.copy() if idx is None else d.Ag[:, idx]   # rows: [linear; angular about CoM]
-        self.hg = np.concatenate([d.hg.linear, d.hg.angular])
-        self.Adot_v = np.concatenate([d.dhg.linear, d.dhg.angular])
+        self.hg = d.hg.vector.copy()                            # [linear; angular]
+        self.Adot_v = d.dhg.vector.copy()
+        self.base_rotation = quat_to_matrix(q[3:7])             # pelvis orientation R (3, 3), world
         self.contact_pose: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         self.contact_J: dict[str, np.ndarray] = {}
         self.contact_Jdot_v: dict[str, np.ndarray] = {}
         self.contact_vel: dict[str, np.ndarray] = {}
-        for name, c in self.contacts.items():
-            oMf = d.oMf[c.frame_id]
+        for name, fid in self._frame_ids:
+            oMf = d.oMf[fid]
             self.contact_pose[name] = (oMf.translation.copy(), oMf.rotation.copy())
-            J = pin.getFrameJacobian(m, d, c.frame_id, _LWA)
+            J = pin.getFrameJacobian(m, d, fid, _LWA)
             self.contact_J[name] = J if idx is None else J[:, idx]
-            acc = pin.getFrameClassicalAcceleration(m, d, c.frame_id, _LWA)
-            self.contact_Jdot_v[name] = np.concatenate([acc.linear, acc.angular])
-            vel = pin.getFrameVelocity(m, d, c.frame_id, _LWA)
-            self.contact_vel[name] = np.concatenate([vel.linear, vel.angular])
+            self.contact_Jdot_v[name] = pin.getFrameClassicalAcceleration(m, d, fid, _LWA).vector.copy()
+            self.contact_vel[name] = pin.getFrameVelocity(m, d, fid, _LWA).vector.copy()
         self._updated = True
 
     def update_kinematics(self, q: np.ndarray, v: np.ndarray) -> None:
@@ -238,6 +243,7 @@ class RobotModel:
         frame_placement() are valid; the dynamics quantities keep their last update() values."""
         q, v = self.check_state(q, v)
         self.q, self.v = q, v
+        self.base_rotation = quat_to_matrix(q[3:7])
         qp, vp = (q, v) if self._identity_order else (q[self._q_from_user], v[self._v_from_user])
         pin.centerOfMass(self.model, self.data, qp, vp)    # forward kinematics + com, vcom
         pin.updateFramePlacements(self.model, self.data)
@@ -245,11 +251,6 @@ class RobotModel:
         self.vcom = self.data.vcom[0].copy()
 
     # ---------------------------------------------------------------- queries after update()
-    @property
-    def base_rotation(self) -> np.ndarray:
-        """Pelvis orientation R (3, 3) in the world."""
-        return quat_to_matrix(self.q[3:7])
-
     def contact_points_world(self, name: str) -> np.ndarray:
         """Corner points (4, 3) of contact `name` in the world at the last update()."""
         p, R = self.contact_pose[name]

@@ -7,9 +7,8 @@ same question from the same context object).
         def term(self, ctx):        -> CostTerm | None for this tick
 
 A term is the weighted least-squares cost  w * || A x[cols] - b ||^2  over a fixed set of columns of
-x = [qdd (nv); rho (16 per active contact)], so the QP's sparsity never changes between ticks of
-one contact set. `columns(layout)` must cover every column `term()` can use under that layout (the
-QP's sparsity pattern is built from it once per contact set).
+x = [qdd (nv); w (the 6-D wrench of each loaded contact, contact frame)]. `columns(layout)` must
+cover every column `term()` can use under that layout.
 """
 from __future__ import annotations
 
@@ -18,27 +17,26 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from escher_core.contact.pyramid import N_BASIS
+WRENCH = 6        # entries of a contact wrench in x
 
 
 class QpLayout:
-    """x = [qdd (nv); rho of contacts[0] (n_points*4); rho of contacts[1]; ...]."""
+    """x = [qdd (nv); w of contacts[0] (6); w of contacts[1]; ...]: w is a loaded contact's wrench
+    [force (N); moment about the contact frame origin (N m)] in the contact frame (control/qp.py:
+    the same set as the thesis' rho >= 0, eq. 3.8 and 4.4)."""
 
-    def __init__(self, nv: int, contacts: tuple[str, ...], n_points: int = 4):
+    def __init__(self, nv: int, contacts: tuple[str, ...]):
         self.nv = nv
         self.contacts = tuple(contacts)
-        self.n_rho_per_contact = n_points * N_BASIS
-        self.n_rho = self.n_rho_per_contact * len(self.contacts)
-        self.nx = nv + self.n_rho
-        self._slices = {c: slice(nv + i * self.n_rho_per_contact, nv + (i + 1) * self.n_rho_per_contact)
-                        for i, c in enumerate(self.contacts)}
+        self.nx = nv + WRENCH * len(self.contacts)
+        self._slices = {c: slice(nv + i * WRENCH, nv + (i + 1) * WRENCH) for i, c in enumerate(self.contacts)}
         self.qdd_cols = np.arange(nv)
 
-    def rho(self, contact: str) -> slice:
-        """Slice of x holding contact's rho."""
+    def wrench(self, contact: str) -> slice:
+        """Slice of x holding the contact's wrench."""
         return self._slices[contact]
 
-    def rho_cols(self, contact: str) -> np.ndarray:
+    def wrench_cols(self, contact: str) -> np.ndarray:
         s = self._slices[contact]
         return np.arange(s.start, s.stop)
 

@@ -1,9 +1,10 @@
-"""Desired hand wrench (thesis 4.3.2): sum of the palm's pyramid forces = setpoint, palm frame.
+"""Desired hand wrench (thesis 4.3.2): the palm's wrench (the sum of its pyramid forces, eq. 3.8,
+and their moment about the palm origin) = setpoint, palm frame.
 
-One task per hand contact, with a term while the hand is loaded and has a setpoint. In the palm
-frame the map rho -> [force; moment about the palm origin] is constant for a given mu (Contact
-.local_map), so this term is cheap. Weights weights.hand_wrench (force rows), weights.hand_torque
-(moment rows), times the setpoint's weight in [0, 1].
+One task per hand contact, with a term while the hand is loaded and has a setpoint. The QP's
+variable of a loaded contact is that wrench (tasks/base.py QpLayout), so the term is diagonal.
+Weights weights.hand_wrench (force rows), weights.hand_torque (moment rows), times the setpoint's
+weight in [0, 1].
 """
 from __future__ import annotations
 
@@ -11,6 +12,8 @@ import numpy as np
 
 from escher_core.control.tasks.base import CostTerm, QpLayout, Task, TaskContext
 from escher_core.model.names import HANDS
+
+ONES = np.ones(6)
 
 
 class HandWrenchTask(Task):
@@ -34,11 +37,11 @@ class HandWrenchTask(Task):
         self.wrench, self.scale = w, float(scale)
 
     def columns(self, layout: QpLayout) -> np.ndarray | None:
-        return layout.rho_cols(self.contact) if self.contact in layout.contacts else None
+        return layout.wrench_cols(self.contact) if self.contact in layout.contacts else None
 
     def term(self, ctx: TaskContext) -> CostTerm | None:
         if self.scale <= 0.0 or self.contact not in ctx.layout.contacts:
             return None
         wt = ctx.config.weights
         w = self.scale * np.array([float(wt.hand_wrench)] * 3 + [float(wt.hand_torque)] * 3)
-        return CostTerm(ctx.layout.rho_cols(self.contact), ctx.contacts[self.contact].local_map(), self.wrench, w)
+        return CostTerm(ctx.layout.wrench_cols(self.contact), ONES, self.wrench, w, diagonal=True)
