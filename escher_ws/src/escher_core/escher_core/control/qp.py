@@ -25,6 +25,7 @@ scratch every tick.
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -86,7 +87,7 @@ class WholeBodyQP:
         self.max_violation = float(max_violation)
         self._settings = dict(iter_limit=int(max_iter), primal_tol=float(primal_tol))
         self.m = NB + nj + N_FACES * nc            # constraint rows (base dynamics included)
-        self._cones: list[ContactCone | None] = [None] * nc
+        self._mus: tuple[float, ...] | None = None     # the frictions of the cone rows now set
         # [M | -J_c^T Ad_c | h]: the generalized force of x is D[:, :nx] x + h
         self._D = np.zeros((nv, self.nx + 1))
         self._w = [L.wrench(c) for c in contacts]
@@ -106,18 +107,6 @@ class WholeBodyQP:
         self.last_solve_time = 0.0
 
     # ------------------------------------------------------------------ one tick
-    def cone(self, i: int, mu: float) -> ContactCone:
-        """Faces and cost of contact i at friction mu (recomputed only when mu changes)."""
-        cone = self._cones[i]
-        if cone is None or cone.mu != mu:
-            c = self.contacts[i]
-            cone = self._cones[i] = ContactCone(self.model.contacts[c].points, mu, self.lambda_rho)
-            r = self.model.nj + N_FACES * i
-            self._A[r:r + N_FACES] = 0.0
-            s = self._w[i]
-            self._A[r:r + N_FACES, s.start - NB:s.stop - NB] = cone.faces
-        return cone
-
     def build(self, terms: list[CostTerm], mu: dict[str, float], availability: dict[str, float]) -> None:
         """The solver's problem on z from the model's last update() and the task terms."""
         model = self.model
@@ -126,10 +115,7 @@ class WholeBodyQP:
         D[:, :nv] = model.M
         D[:, -1] = model.h
         for c, s in zip(self.contacts, self._w):
-            JT = model.contact_J[c].T                      # (nv, 6), world axes at the frame origin
-            R = model.contact_pose[c][1]
-            np.matmul(JT[:, :3], R, out=D[:, s.start:s.start + 3])
-            np.matmul(JT[:, 3:], R, out=D[:, s.start + 3:s.stop])
+            D[:, s] = model.contact_J_local[c].T           # J_c^T Ad_c = J_local^T (contact axes)
         D[:, nv:-1] *= -1.0
         # base rows: M_bb qdd_b + D_bz z + h_b = 0  ->  qdd_b = E z + e, [E | e] = -M_bb^-1 [D_bz | h_b]
         _, Ee, info = dposv(D[:NB, :NB], D[:NB, NB:])
@@ -146,37 +132,54 @@ class WholeBodyQP:
         np.subtract(tau_max, c_tau, out=self._hi[:nj])
         self._cost(terms, Ee)
         self._bounds()
-        for i, (c, s) in enumerate(zip(self.contacts, self._w)):
-            cone = self.cone(i, mu[c])
-            zs = slice(s.start - NB, s.stop - NB)
-            self._H[zs, zs] += cone.cost
-            self._ub[self._fz[i]] = max(0.0, min(1.0, availability[c])) * self.max_force[i] * cone.normal_scale
+        mus = tuple(mu[c] for c in self.contacts)
+        if mus != self._mus:
+            self._set_cones(mus)
+        self._H[nj:, nj:] += self._wrench_cost
+        scale = [max(0.0, min(1.0, availability[c])) for c in self.contacts]
+        self._ub[self._fz] = np.multiply(scale, self._fz_max)
+
+    def _set_cones(self, mus: tuple[float, ...]) -> None:
+        """The cone rows, the wrench cost blocks and the f_z limits of the contacts at friction mus."""
+        nj = self.model.nj
+        self._wrench_cost = np.zeros((self.nz - nj, self.nz - nj))
+        self._fz_max = np.zeros(len(self.contacts))
+        for i, (c, mu) in enumerate(zip(self.contacts, mus)):
+            cone = ContactCone(self.model.contacts[c].points, mu, self.lambda_rho)
+            r = nj + N_FACES * i
+            self._A[r:r + N_FACES] = 0.0
+            self._A[r:r + N_FACES, nj + 6 * i:nj + 6 * (i + 1)] = cone.faces
+            self._wrench_cost[6 * i:6 * (i + 1), 6 * i:6 * (i + 1)] = cone.cost
+            self._fz_max[i] = self.max_force[i] * cone.normal_scale
+        self._mus = mus
 
     def _cost(self, terms: list[CostTerm], Ee: np.ndarray) -> None:
         """H, f of 1/2 z^T H z + f^T z = the terms' sum of w |A x - b|^2 / 2 + regularisation, with
-        x = [E z + e; z]: each term's rows [sqrt(w) A | -sqrt(w) b] on [x; 1], stacked."""
+        x = [E z + e; z]: each term's rows [A | -b] on [x; 1], stacked, scaled by sqrt(w)."""
         rows, dense, diagonal = 0, [], []
         for t in terms:
-            sw = np.sqrt(t.weight)
             cols = t.cols
             if t.diagonal and cols[0] >= NB:                # a diagonal on z's own columns
-                a = t.A * sw
-                diagonal.append((cols[0] - NB, cols.size, a * a, a * (t.b * sw)))
+                diagonal.append((cols[0] - NB, cols.size, t))
                 continue
-            A = np.diag(t.A) if t.diagonal else t.A
-            dense.append((rows, cols, A * sw[:, None] if np.ndim(sw) else A * sw, t.b * sw))
-            rows += A.shape[0]
-        S = np.empty((rows + NB, self.nx + 1))
+            n = cols.size if t.diagonal else t.A.shape[0]
+            dense.append((rows, n, t))
+            rows += n
+        S = np.zeros((rows + NB, self.nx + 1))
         S[rows:] = self._reg_rows                         # lambda_qdd |qdd_b|^2
-        S[:rows] = 0.0
-        for r, cols, Aw, bw in dense:
-            n = Aw.shape[0]
+        weights = np.ones(rows + NB)
+        for r, n, t in dense:
+            cols = t.cols
             c0 = cols[0]
+            A = np.diag(t.A) if t.diagonal else t.A
             if cols[-1] - c0 == cols.size - 1:            # contiguous columns: a plain slice
-                S[r:r + n, c0:c0 + cols.size] = Aw
+                S[r:r + n, c0:c0 + cols.size] = A
             else:
-                S[r:r + n, cols] = Aw
-            S[r:r + n, -1] = -bw
+                S[r:r + n, cols] = A
+            S[r:r + n, -1] = t.b
+            weights[r:r + n] = t.weight
+        S[:rows, -1] *= -1.0
+        S *= np.sqrt(weights)[:, None]
         Sz = S[:, NB:] + S[:, :NB] @ Ee                   # [S_z + S_b E | S_b e - b]
         Haug = Sz.T @ Sz
         nz = self.nz
@@ -184,9 +187,10 @@ class WholeBodyQP:
         self._f = f = Haug[:nz, nz].copy()
         Hd = H.reshape(-1)[::nz + 1]                      # the diagonal, as a view
         Hd[:self.model.nj] += self.lambda_qdd
-        for z0, n, dh, df in diagonal:
-            Hd[z0:z0 + n] += dh
-            f[z0:z0 + n] -= df
+        for z0, n, t in diagonal:
+            wa = t.weight * t.A
+            Hd[z0:z0 + n] += wa * t.A
+            f[z0:z0 + n] -= wa * t.b
 
     def _bounds(self) -> None:
         """Joint position limits over the horizon T as bounds on qdd_j (eq. 3.11)."""
@@ -198,8 +202,8 @@ class WholeBodyQP:
         np.subtract(a * (model.lower_limits - model.q[7:]), bv, out=lo)
         np.subtract(a * (model.upper_limits - model.q[7:]), bv, out=hi)
         qm = self.qdd_max
-        np.clip(lo, -qm, qm, out=lo)
-        np.clip(hi, -qm, qm, out=hi)
+        lo.clip(-qm, qm, out=lo)
+        hi.clip(-qm, qm, out=hi)
         bad = lo > hi
         if bad.any():   # only possible when a joint is far outside its limits: allow no push outward
             lo[bad] = hi[bad] = np.where(lo[bad] > 0, qm, -qm)
@@ -216,7 +220,7 @@ class WholeBodyQP:
         dt = time.perf_counter() - t0
         self.last_solve_time = dt
         status = "solved" if flag in OK_EXITFLAGS else f"daqp exitflag {flag}"
-        if flag not in OK_EXITFLAGS or not np.all(np.isfinite(z)):
+        if flag not in OK_EXITFLAGS or not math.isfinite(z.sum()):
             return QpSolution(np.zeros(self.nx), status, False, int(info.get("iterations", 0)), np.inf, dt)
         nz = self.nz
         r = np.empty(self._bu.size)

@@ -7,7 +7,9 @@ Conventions (docs/architecture.md):
 - joint order: `RobotModel.joint_names`, the order of the revolute joints in the URDF file
   (the order of EscherWorld.joint_names).  If Pinocchio's depth-first order differs, q and v are
   permuted internally; every vector in and out of this class is in `joint_names` order.
-- Jacobians are LOCAL_WORLD_ALIGNED: rows [linear (world axes) at the frame origin; angular].
+- Jacobians are LOCAL_WORLD_ALIGNED: rows [linear (world axes) at the frame origin; angular];
+  contact_J_local is the same in the contact frame's own axes (LOCAL: J_local = diag(R^T, R^T) J,
+  so J_local^T w is the generalized force of a contact-frame wrench w).
 
 One `update(q, v)` per control tick computes everything the controller needs: M, h, CoM and its
 velocity, the centroidal momentum matrix A and A_dot v, contact frame placements, Jacobians and
@@ -28,6 +30,7 @@ from escher_core.model.names import CONTACT_FRAMES
 from escher_core.rotations import quat_to_matrix
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_LOCAL = pin.ReferenceFrame.LOCAL
 
 
 @dataclass(frozen=True)
@@ -226,6 +229,7 @@ class RobotModel:
         self.base_rotation = quat_to_matrix(q[3:7])             # pelvis orientation R (3, 3), world
         self.contact_pose: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         self.contact_J: dict[str, np.ndarray] = {}
+        self.contact_J_local: dict[str, np.ndarray] = {}
         self.contact_Jdot_v: dict[str, np.ndarray] = {}
         self.contact_vel: dict[str, np.ndarray] = {}
         for name, fid in self._frame_ids:
@@ -233,6 +237,8 @@ class RobotModel:
             self.contact_pose[name] = (oMf.translation.copy(), oMf.rotation.copy())
             J = pin.getFrameJacobian(m, d, fid, _LWA)
             self.contact_J[name] = J if idx is None else J[:, idx]
+            J = pin.getFrameJacobian(m, d, fid, _LOCAL)
+            self.contact_J_local[name] = J if idx is None else J[:, idx]
             self.contact_Jdot_v[name] = pin.getFrameClassicalAcceleration(m, d, fid, _LWA).vector.copy()
             self.contact_vel[name] = pin.getFrameVelocity(m, d, fid, _LWA).vector.copy()
         self._updated = True
