@@ -13,7 +13,9 @@ Conventions (docs/architecture.md):
 
 One `update(q, v)` per control tick computes everything the controller needs: M, h, CoM and its
 velocity, the centroidal momentum matrix A and A_dot v, contact frame placements, Jacobians and
-J_dot v (classical acceleration at zero qdd).
+J_dot v (classical acceleration at zero qdd); the contact frames' quantities (contact_pose,
+contact_J, contact_J_local, contact_Jdot_v, contact_vel) are computed when first read
+(model/contact_frames.py).
 """
 from __future__ import annotations
 
@@ -26,11 +28,10 @@ import numpy as np
 import pinocchio as pin
 
 from escher_core import paths
+from escher_core.model.contact_frames import ContactFrames
 from escher_core.model.names import CONTACT_FRAMES
 from escher_core.rotations import quat_to_matrix
 
-_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-_LOCAL = pin.ReferenceFrame.LOCAL
 
 
 @dataclass(frozen=True)
@@ -104,8 +105,13 @@ class RobotModel:
             fid = m.getFrameId(frame)
             self.contacts[name] = ContactGeometry(name, frame, fid, self._corner_points(fid, links))
         self.contact_names = list(self.contacts)
-        self._frame_ids = [(name, c.frame_id) for name, c in self.contacts.items()]
         self._zero_v = np.zeros(self.nv)
+        # per-contact frame quantities of the last update(), computed when first asked for
+        self._frames = ContactFrames(m, self.data, {n: c.frame_id for n, c in self.contacts.items()},
+                                     None if self._identity_order else self._v_to_user)
+        f = self._frames
+        self.contact_pose, self.contact_J, self.contact_J_local = f.pose, f.J, f.J_local
+        self.contact_Jdot_v, self.contact_vel = f.Jdot_v, f.vel
         self._updated = False
         # does computeAllTerms fill both triangles of M (version-dependent)?
         qr = pin.randomConfiguration(m, -np.ones(m.nq), np.ones(m.nq))
@@ -227,20 +233,7 @@ class RobotModel:
         self.hg = d.hg.vector.copy()                            # [linear; angular]
         self.Adot_v = d.dhg.vector.copy()
         self.base_rotation = quat_to_matrix(q[3:7])             # pelvis orientation R (3, 3), world
-        self.contact_pose: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-        self.contact_J: dict[str, np.ndarray] = {}
-        self.contact_J_local: dict[str, np.ndarray] = {}
-        self.contact_Jdot_v: dict[str, np.ndarray] = {}
-        self.contact_vel: dict[str, np.ndarray] = {}
-        for name, fid in self._frame_ids:
-            oMf = d.oMf[fid]
-            self.contact_pose[name] = (oMf.translation.copy(), oMf.rotation.copy())
-            J = pin.getFrameJacobian(m, d, fid, _LWA)
-            self.contact_J[name] = J if idx is None else J[:, idx]
-            J = pin.getFrameJacobian(m, d, fid, _LOCAL)
-            self.contact_J_local[name] = J if idx is None else J[:, idx]
-            self.contact_Jdot_v[name] = pin.getFrameClassicalAcceleration(m, d, fid, _LWA).vector.copy()
-            self.contact_vel[name] = pin.getFrameVelocity(m, d, fid, _LWA).vector.copy()
+        self._frames.reset()
         self._updated = True
 
     def update_kinematics(self, q: np.ndarray, v: np.ndarray) -> None:
@@ -248,6 +241,7 @@ class RobotModel:
         the eq. 5.3 hand-force estimate reads (no M, h, A or Jacobians). Then com, vcom and
         frame_placement() are valid; the dynamics quantities keep their last update() values."""
         q, v = self.check_state(q, v)
+        self._frames.materialize()          # the contact frames keep their update() values
         self.q, self.v = q, v
         self.base_rotation = quat_to_matrix(q[3:7])
         qp, vp = (q, v) if self._identity_order else (q[self._q_from_user], v[self._v_from_user])
