@@ -34,12 +34,12 @@ comms_manager:
   lockstep:
     type: bool
     default_value: true
-    description: "each physics tick waits for the controller's command stamped with that tick; false = free-running real time"
+    description: "the step from tick k to k+1 waits for the controller's command stamped with tick k-1 (one control period of latency); false = free-running real time"
     read_only: true
   command_timeout:
     type: double
     default_value: 1.0
-    description: "s of wall time without a command before the controller is dropped (joint hold)"
+    description: "s of wall time without a command before a controller whose command publisher has gone is dropped (joint hold); one still matched is waited for 30 times as long"
     read_only: true
     validation:
       gt<>: [0.0]

@@ -70,6 +70,8 @@ def bench_lockstep(sim_seconds: float, domain: int = 42) -> None:
 
     import rclpy
     from escher_interfaces.msg import ControllerStatus
+
+    from escher_core import topics
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -92,7 +94,7 @@ def bench_lockstep(sim_seconds: float, domain: int = 42) -> None:
         def on_status(msg):
             stamps.append((msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, time.monotonic()))
             fallbacks[0] += int(msg.fallback)
-        node.create_subscription(ControllerStatus, "/momentum_controller/status", on_status,
+        node.create_subscription(ControllerStatus, topics.CONTROLLER_STATUS, on_status,
                                  QoSProfile(depth=100000, reliability=ReliabilityPolicy.RELIABLE))
         deadline = time.monotonic() + 120 + 20 * sim_seconds
         while time.monotonic() < deadline and (not stamps or stamps[-1][0] - stamps[0][0] < sim_seconds + 0.5):

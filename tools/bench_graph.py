@@ -47,6 +47,8 @@ from escher_bringup.commands.launch import graph_nodes  # noqa: E402
 from escher_bringup.graph import NODES, Graph  # noqa: E402
 from escher_ros.intake import IntakeThread, TakenByCaller  # noqa: E402
 
+from escher_core import messages, topics  # noqa: E402
+
 SCENES = ("stand", "multi_contact", "hold")
 
 
@@ -93,10 +95,10 @@ class Probe:
         reliable = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        subs = [node.create_subscription(Clock, "/clock", lambda _m: None, reliable, callback_group=direct),
-                node.create_subscription(ControllerStatus, "/momentum_controller/status", lambda _m: None,
+        subs = [node.create_subscription(Clock, topics.CLOCK, lambda _m: None, reliable, callback_group=direct),
+                node.create_subscription(ControllerStatus, topics.CONTROLLER_STATUS, lambda _m: None,
                                          reliable, callback_group=direct),
-                node.create_subscription(MotionState, "/motion_manager/state", lambda _m: None, latched,
+                node.create_subscription(MotionState, topics.MOTION_STATE, lambda _m: None, latched,
                                          callback_group=direct)]
         self.intake = IntakeThread(node, subs, self.on_message, name="probe intake",
                                    raw=lambda topic: topic.endswith("status"))
@@ -104,8 +106,8 @@ class Probe:
 
     def on_message(self, topic: str, msg) -> None:
         with self.lock:
-            if topic == "/clock":
-                self.t = msg.clock.sec + msg.clock.nanosec * 1e-9
+            if topic == topics.CLOCK:
+                self.t = messages.time_seconds(msg.clock)
             elif topic.endswith("status"):
                 self.statuses += 1
             else:
@@ -131,7 +133,7 @@ def reach_scene(scene: str) -> None:
             client.wait_sim(1.5)
             client.hand_to_box()
             client.wait_sim(1.0)
-            res = client.set_contact("right", True, 15.0)
+            res = client.set_contact("right_hand", True, 15.0)
             if not res.success:
                 raise GraphError(f"set_contact right: {res.message}")
             if not client.wait_behavior("multi_contact", 60):

@@ -1,12 +1,15 @@
 """comms_manager: the hardware stand-in (thesis 3.2.2), a PyBullet world over DDS.
 
-Owns time. Each tick it publishes the sensors stamped with the tick's sim time (and /clock at
-`clock_rate`, 100 Hz by default: a node's ROS time has 10 ms resolution, the stamps 1 ms), then
-(lockstep, the default) waits for the effort command answering that stamp before it steps the
-physics, so a run is deterministic and as fast as the machine allows (tools/bench_lockstep.py
-measures it). Until a controller has sent a valid command, or while joint hold is forced, the
-robot is held by joint PD to the nominal stance (stand-prep) and the loop does not wait. A controller that falls silent for
-`command_timeout` s (wall time) is dropped with a warning and the robot goes back to joint hold.
+Owns time. Each tick k it publishes the sensors stamped with the tick's sim time t_k (and /clock
+at `clock_rate`, 100 Hz by default: a node's ROS time has 10 ms resolution, the stamps 1 ms), then
+(lockstep, the default) waits for the effort command answering the previous tick's stamp t_(k-1)
+and steps the physics from t_k to t_(k+1) with it: one control period of latency, as on the real
+robot, which lets the controller compute tick k while the physics steps (a pipeline, not a serial
+chain), and a run stays deterministic because the wait is for that one command. Until a controller
+has sent a valid command, or while joint hold is forced, the robot is held by joint PD to the
+nominal stance (stand-prep) and the loop does not wait. In lockstep a slow controller is waited
+for; one whose command publisher has gone is dropped after `command_timeout` s (wall time), one
+that is matched but silent for STALL_TIMEOUTS times that, and the robot goes back to joint hold.
 
 Names (escher_core.topics, relative; /clock absolute): published /clock, joint_states,
 left_ankle_ft/wrench, right_ankle_ft/wrench, pelvis_imu/imu, pelvis/odom,
@@ -57,6 +60,8 @@ NODE = topics.COMMS_MANAGER
 SENSOR_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                         depth=1000, durability=DurabilityPolicy.VOLATILE)
 COMMAND_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
+# lockstep: a controller whose publisher is still matched is waited for this many command_timeouts
+STALL_TIMEOUTS = 30
 
 
 def publish_if_heard(publisher, msg) -> None:
@@ -260,21 +265,31 @@ class CommsManager(Node):
 
     # --- the loop --------------------------------------------------------------------------
     def wait_for_command(self, stamp_ns: int) -> np.ndarray | None:
-        """Block until the command answering `stamp_ns` arrives; None on timeout (controller dropped)."""
+        """Block until the command answering `stamp_ns` arrives; None when the controller is dropped.
+
+        A slow controller is never dropped in lockstep: while its publisher is matched the wait
+        goes on (a warning every `command_timeout` s of wall time) up to STALL_TIMEOUTS times
+        `command_timeout`; a controller whose publisher has gone is dropped after `command_timeout`."""
         timeout = float(self.params["command_timeout"])
+        warned = 0
         while rclpy.ok():
             self.poll_commands()
             if stamp_ns in self.pending:
                 return self.pending.pop(stamp_ns)
-            if self.forced_hold:
+            if self.forced_hold or not self.controller_active:
                 return None
-            if not self.controller_active:
-                return None
-            if time.monotonic() - self.last_command_wall > timeout:
+            silent = time.monotonic() - self.last_command_wall
+            gone = self.command_sub.get_publisher_count() == 0
+            if silent > (timeout if gone else STALL_TIMEOUTS * timeout):
                 self.controller_active = False
-                self.get_logger().warn(
-                    f"no effort command for {timeout:.2f} s: controller dropped, robot back in joint hold")
+                why = "its command publisher is gone" if gone else "it is matched but stalled"
+                self.get_logger().warn(f"no effort command for {silent:.2f} s ({why}): controller dropped, "
+                                       "robot back in joint hold")
                 return None
+            if silent > (warned + 1) * timeout:
+                warned += 1
+                self.get_logger().warn(f"waiting {silent:.1f} s for the command answering t = {stamp_ns * 1e-9:.3f} s "
+                                       "(lockstep: a slow controller is waited for)")
             self.command_waiter.wait(min(max(timeout, 0.0), 0.01))   # short slices: rclpy.ok() stays watched
         return None
 
@@ -287,6 +302,7 @@ class CommsManager(Node):
         lockstep = bool(self.params["lockstep"])
         duration = float(self.params["duration"])
         wall_start, sim_start = time.monotonic(), self.world.time
+        previous_ns = None          # the tick whose command drives this step (lockstep)
         while rclpy.ok() and (duration <= 0 or self.world.time - sim_start < duration - 1e-9):
             stamp_ns = int(round(self.world.time * 1e9))
             self.publish_sensors()
@@ -298,14 +314,22 @@ class CommsManager(Node):
             efforts = None
             if self.controller_active and not self.forced_hold:
                 if lockstep:
-                    efforts = self.wait_for_command(stamp_ns)
+                    # one control period of latency, as on the robot: the command answering the
+                    # previous tick's sensors drives this step, so the controller computes tick k
+                    # while the physics steps from tick k to k + 1
+                    answered = previous_ns if previous_ns is not None else stamp_ns
+                    efforts = self.wait_for_command(answered)
+                    keep_after = answered
                 elif self.pending:
                     efforts = self.pending[max(self.pending)]
                     self.last_efforts = efforts
+                    keep_after = stamp_ns
                 else:
                     efforts = self.last_efforts
+                    keep_after = stamp_ns
                 # stale commands (older ticks) are never applied
-                self.pending = {k: e for k, e in self.pending.items() if k > stamp_ns}
+                self.pending = {k: e for k, e in self.pending.items() if k > keep_after}
+            previous_ns = stamp_ns
             for _ in range(self.substeps):
                 self.world.step(efforts if efforts is not None else self.world.joint_hold_efforts())
             if not lockstep:  # free-running real time
