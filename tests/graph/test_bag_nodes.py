@@ -170,7 +170,9 @@ def info_custom(bag: Path) -> dict:
 
 @pytest.mark.parametrize("depth", [10, 5000])
 def test_recorder_stalled_one_second_reports_or_recovers(tmp_path, depth):
-    """The recorder process is stopped (SIGSTOP) for 1 s in the middle of a 6 s 1 kHz stream.
+    """The recorder process is stopped (SIGSTOP) for 1 s in the middle of a 6 s 1 kHz stream,
+    from a publisher with Fast DDS's default transport (a 512 KB shared-memory segment; the
+    escher nodes' 16 MB, config/fastdds.xml, would hold the whole stall).
     With the publisher's keep-last 10 the samples DDS could not deliver are lost, and the recorder
     counts every one of them (DDS message_lost event): recorded + lost == published. With a
     keep-last 5000 publisher, reliable repair recovers all of them."""
@@ -179,7 +181,8 @@ def test_recorder_stalled_one_second_reports_or_recovers(tmp_path, depth):
     domain_id = domain("bag_recorder_stall_shallow" if depth == 10 else "bag_recorder_stall_deep")
     rec_log, pub_log = tmp_path / "rec.log", tmp_path / "pub.log"
     rec = start(recorder(bag, [JOINT_STATES]), domain_id, rec_log)
-    pub = start(helper("publish", str(n), str(RATE), str(depth)), domain_id, pub_log)
+    pub = start(helper("publish", str(n), str(RATE), str(depth), "--default-transport"), domain_id,
+                pub_log)
     try:
         wait_for_line(rec_log, "recording /joint_states", rec)
         time.sleep(2.5)
