@@ -8,6 +8,10 @@ The standing + hand-on-box case of tools/bench_scene.py (two feet and the right 
 handed it to OSQP, with OSQP's solution, its iteration count and solve time, and what the
 smaller formulations of tools/qp_solvers.py need (the per-contact world wrench maps G, the
 contact Jacobians and rotations, h and the row blocks of A). P is the full symmetric matrix.
+
+It records the phase 1 formulation (92 variables, OSQP): run it on commit 0cfb1f6, the last
+before the controller's QP became the DAQP wrench form (docs/performance.md, section 7); on a later
+commit it exits 2 saying so. tools/qp_solvers.py reads its dump at any commit.
 """
 from __future__ import annotations
 
@@ -44,6 +48,10 @@ def main() -> int:
             print(f"tick fell back: {res.message}", file=sys.stderr)
             return 1
         qp = ctrl._last_qp
+        if not hasattr(qp, "_P"):
+            print("qp_dump records the phase 1 OSQP formulation; this controller builds the DAQP wrench "
+                  "form: run it on commit 0cfb1f6 (git worktree add /tmp/phase1 0cfb1f6)", file=sys.stderr)
+            return 2
         rec["P"].append(qp._P.copy())
         rec["q"].append(qp._q.copy())
         rec["A"].append(qp._A.copy())
