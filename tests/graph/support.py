@@ -28,6 +28,7 @@ DOMAINS: dict[str, int] = {
     "bag_recorder_stall_shallow": 56, "bag_recorder_stall_deep": 57, "bag_recorder_sim_time": 58,
     "node_parameters": 59,
     "comms_manager": 61, "comms_manager_errors": 60,
+    "lockstep_pipeline": 64,
     "friction_estimator": 62,
     "control_node_table": 63,
     "multicontact": 65,
