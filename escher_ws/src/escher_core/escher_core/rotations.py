@@ -44,3 +44,19 @@ def matrix_to_quat(R: np.ndarray) -> np.ndarray:
         w, x, y = (R[1, 0] - R[0, 1]) / (4 * z), (R[0, 2] + R[2, 0]) / (4 * z), (R[1, 2] + R[2, 1]) / (4 * z)
     q = np.array([x, y, z, w])
     return q / np.linalg.norm(q) * (1.0 if w >= 0.0 else -1.0)
+
+
+def yaw_of(R) -> float:
+    """Heading (rad) of a rotation matrix: the angle of its x axis in the world x-y plane."""
+    return float(np.arctan2(R[1][0], R[0][0]))
+
+
+def rot_z(yaw: float) -> np.ndarray:
+    """Rotation matrix of a pure yaw (rad) about the world z axis."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def wrap_angle(a: float) -> float:
+    """a (rad) wrapped to [-pi, pi)."""
+    return float((a + np.pi) % (2.0 * np.pi) - np.pi)
