@@ -25,6 +25,8 @@ momentum_controller:
       hand_torque: 0.01           # moment part of the hand wrench setpoint
       posture: 1.0                # arms, hands, torso, head
       posture_legs: 0.0001        # legs (they serve the momentum task: CoM and pelvis set them)
+      swing_foot: 100.0           # a foot in the air follows its swing trajectory (position)
+      swing_foot_rotation: 30.0   # same, orientation
       lambda_qdd: 0.0001
       lambda_rho: 0.000001
     gains:
@@ -34,6 +36,10 @@ momentum_controller:
       posture_kp: 100.0
       posture_kd: 20.0
       contact_kd: 20.0            # 1/s, damps residual contact velocity
+      swing_kp: 400.0             # 1/s^2, swing-foot position error feedback
+      swing_kd: 40.0              # 1/s
+      swing_rotation_kp: 300.0    # 1/s^2, swing-foot orientation
+      swing_rotation_kd: 35.0     # 1/s
     limits:
       hand_max_force: 150.0       # N, total force of one hand (sum of its rho)
       foot_max_force: 2000.0      # N, total force of one foot

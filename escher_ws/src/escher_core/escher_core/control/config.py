@@ -42,6 +42,8 @@ class Weights:
     hand_torque: float = 0.01
     posture: float = 1.0
     posture_legs: float = 1e-4
+    swing_foot: float = 100.0
+    swing_foot_rotation: float = 30.0
     lambda_qdd: float = 1e-4
     lambda_rho: float = 1e-6
 
@@ -54,6 +56,10 @@ class Gains:
     posture_kp: float = 100.0
     posture_kd: float = 20.0
     contact_kd: float = 20.0
+    swing_kp: float = 400.0
+    swing_kd: float = 40.0
+    swing_rotation_kp: float = 300.0
+    swing_rotation_kd: float = 35.0
 
 
 @dataclass

@@ -6,6 +6,8 @@
     ctrl.set_friction("right_hand", 0.5)
     ctrl.set_hand_wrench("right_hand", force=[0, 0, 15.0])  # palm frame, N (z = normal)
     ctrl.set_com_target(ctrl.com_reference + [0.3, 0, 0], t, duration=3.0)
+    ctrl.set_dcm_plan(walker.dcm, t)                  # walking: a DCM plan, swing targets, heading
+    ctrl.set_swing_target("right_foot", sample); ctrl.set_pelvis_yaw(yaw)
     res = ctrl.step(q, v, t)                          # res.tau: (38,) N m in model.joint_names order
 
 Each tick the controller builds one TaskContext (model, QP layout of the loaded contacts, time,
@@ -109,6 +111,20 @@ class MomentumController:
         """Move the CoM reference to `target` (m, world) by a minimum-jerk shift from now."""
         d = self.config.dcm.com_ramp_time if duration is None else float(duration)
         self.tasks["dcm"].move_to(target, t, d)
+
+    def set_dcm_plan(self, plan, t: float) -> None:
+        """Track a walk's DCM plan (escher_core.locomotion.dcm_plan.DcmPlan, in controller time,
+        with its time-varying omega); None: hold the plan's CoM reference of time t (s) from now on."""
+        self.tasks["dcm"].follow(plan, t)
+
+    def set_swing_target(self, foot: str, sample) -> None:
+        """Reference of a foot in the air (a locomotion.swing.SwingSample: sole frame, world) or
+        None; it is tracked while the foot is not a contact (contact weight 0)."""
+        self.tasks[f"swing_foot.{check_contact(foot, FEET, 'foot')}"].reference = sample
+
+    def set_pelvis_yaw(self, yaw: float) -> None:
+        """Pelvis orientation reference: upright at heading `yaw` (rad, world)."""
+        self.tasks["pelvis_orientation"].set_yaw(yaw)
 
     @property
     def com_reference(self) -> np.ndarray:

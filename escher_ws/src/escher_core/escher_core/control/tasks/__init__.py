@@ -10,6 +10,7 @@ from escher_core.control.tasks.dcm import DcmTask
 from escher_core.control.tasks.hand_wrench import HandWrenchTask
 from escher_core.control.tasks.pelvis_orientation import PelvisOrientationTask
 from escher_core.control.tasks.posture import PostureTask
+from escher_core.control.tasks.swing_foot import SwingFootTask
 
 TASKS: tuple[type[Task], ...] = (
     DcmTask,
@@ -17,8 +18,10 @@ TASKS: tuple[type[Task], ...] = (
     PelvisOrientationTask,
     PostureTask,
     ContactAccelerationTask,
+    SwingFootTask,
     HandWrenchTask,
 )
 
 __all__ = ["TASKS", "AngularMomentumTask", "ContactAccelerationTask", "CostTerm", "DcmTask",
-           "HandWrenchTask", "PelvisOrientationTask", "PostureTask", "QpLayout", "Task", "TaskContext"]
+           "HandWrenchTask", "PelvisOrientationTask", "PostureTask", "QpLayout", "SwingFootTask", "Task",
+           "TaskContext"]

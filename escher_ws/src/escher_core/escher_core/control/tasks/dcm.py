@@ -6,9 +6,11 @@
     ldot_d   = m (omega^2 - omega_dot) (x_com - r_vrp)          (eq. 3.4 solved for ldot)
 
 The task asks A_lin qdd + (A_dot v)_lin = ldot_d, scaled by 1/m (so its units are m/s^2).
-The reference is a CoM trajectory: a hold, or a minimum-jerk shift to a target over a duration.
-omega is dcm.omega of the config, or (0) the pendulum frequency of the CoM height above the feet at
-the handover (escher_core.dcm.omega). Weights and gains: weights.momentum_linear, dcm.k_xi, dcm.k_xi_z.
+The reference is a CoM trajectory: a hold, or a minimum-jerk shift to a target over a duration,
+or a walk's DCM plan (escher_core.locomotion.dcm_plan.DcmPlan), which also gives the time-varying
+omega(t), omega_dot(t) (`omega_at`). Otherwise omega is dcm.omega of the config, or (0) the
+pendulum frequency of the CoM height above the feet at the handover (escher_core.dcm.omega).
+Weights and gains: weights.momentum_linear, dcm.k_xi, dcm.k_xi_z.
 """
 from __future__ import annotations
 
@@ -80,18 +82,34 @@ class DcmTask(Task):
         if self.reference is None:
             raise RuntimeError("controller is not active yet: call activate() or step() first")
         c_now, _, _ = self.reference(t)
+        if not isinstance(self.reference, ComTrajectory):       # after a walk: hold from here
+            self.reference = ComTrajectory(c_now, t)
         self.reference.move_to(target, t, duration, c_now)
+
+    def follow(self, plan, t: float) -> None:
+        """Track a walk's DCM plan (a DcmPlan in controller time); None: hold the plan's CoM
+        reference of time t (s) from now on."""
+        if self.reference is None:
+            raise RuntimeError("controller is not active yet: call activate() or step() first")
+        if plan is not None:
+            self.reference = plan
+        elif not isinstance(self.reference, ComTrajectory):
+            c_now, _, _ = self.reference(t)
+            self.reference = ComTrajectory(c_now, t)
 
     def columns(self, layout: QpLayout) -> np.ndarray:
         return layout.qdd_cols
 
     def term(self, ctx: TaskContext) -> CostTerm:
         model, cfg = ctx.model, ctx.config
+        omega_at = getattr(self.reference, "omega_at", None)     # a walk's time-varying omega(t)
+        if omega_at is not None:
+            self.omega, self.omega_dot = omega_at(ctx.t)
         w, wd = self.omega, self.omega_dot
         k = np.array([cfg.dcm.k_xi, cfg.dcm.k_xi, cfg.dcm.k_xi_z], dtype=float)
         c_ref, cd_ref, cdd_ref = self.reference(ctx.t)
         self.xi_ref = c_ref + cd_ref / w
-        xi_ref_dot = cd_ref + cdd_ref / w
+        xi_ref_dot = cd_ref + cdd_ref / w - cd_ref * wd / (w * w)     # d/dt of eq. 3.3
         self.xi = lip.dcm(model.com, model.vcom, w)
         xi_dot_des = xi_ref_dot - k * (self.xi - self.xi_ref)
         self.r_vrp = self.xi - xi_dot_des / (w - wd / w)

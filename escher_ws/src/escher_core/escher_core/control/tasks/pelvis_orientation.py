@@ -2,7 +2,7 @@
 
     alpha_d = K_p log(R_ref R^T) - K_d omega        (world frame)
 
-The reference is the pelvis upright at its yaw of the handover. Weight weights.pelvis_orientation,
+The reference is the pelvis upright at its yaw of the handover (a walk turns it: set_yaw). Weight weights.pelvis_orientation,
 gains gains.pelvis_kp, gains.pelvis_kd."""
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ import numpy as np
 import pinocchio as pin
 
 from escher_core.control.tasks.base import CostTerm, QpLayout, Task, TaskContext
+from escher_core.rotations import rot_z, yaw_of
 
 _COLS = np.arange(3, 6)
 
@@ -22,10 +23,11 @@ class PelvisOrientationTask(Task):
 
     def activate(self, ctx: TaskContext) -> None:
         """Upright at the current yaw."""
-        R = ctx.model.base_rotation
-        yaw = np.arctan2(R[1, 0], R[0, 0])
-        c, s = np.cos(yaw), np.sin(yaw)
-        self.rotation_ref = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        self.set_yaw(yaw_of(ctx.model.base_rotation))
+
+    def set_yaw(self, yaw: float) -> None:
+        """The reference: upright at heading `yaw` (rad, world)."""
+        self.rotation_ref = rot_z(float(yaw))
 
     def columns(self, layout: QpLayout) -> np.ndarray:
         return _COLS
