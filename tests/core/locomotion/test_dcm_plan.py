@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from escher_core.locomotion.dcm_plan import plan_dcm
-from escher_core.locomotion.footsteps import Footstep, LATERAL_SIGN, OTHER, Pose2D, Stance, StepLimits
+from escher_core.locomotion.footsteps import Footstep, LATERAL_SIGN, Pose2D, Stance, StepLimits
 from escher_core.locomotion.gait import GaitParams, WalkPlan
 from escher_core.locomotion.height import GRAVITY, HeightPlan, HeightSegment, omega_profile
 from escher_core.locomotion.planner import plan_footsteps

@@ -1,8 +1,8 @@
 """Walking in the pure-Python closed loop (EscherWorld + MomentumController, no ROS).
 
-    wl = WalkingLoop(ClosedLoop(EscherWorld("standing"), MomentumController()))
-    wl.loop.hold(0.3); wl.loop.handover(); wl.loop.run(0.5)
-    report = wl.walk(wl.plan_to(Pose2D(2.0, 0.0, 0.0)))
+    wl = standing_walking_loop()          # EscherWorld("standing") + MomentumController, standing
+    log = wl.walk(wl.plan_to(Pose2D(2.0, 0.0, 0.0)))
+    print(log.report())
 
 The walker reads what the robot senses: the ankle F/T normal forces and the sole heights from the
 controller's kinematics (never the simulator's ground truth).
@@ -12,8 +12,6 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-
-import numpy as np
 
 from escher_core.locomotion.footsteps import (Footstep, Pose2D, Stance, StepLimits, steps_from_stance_frame,
                                               validate_footsteps)
@@ -50,6 +48,7 @@ class WalkLog:
     dcm: list = field(default_factory=list)
     dcm_ref: list = field(default_factory=list)
     vrp: list = field(default_factory=list)
+    solve_time: list = field(default_factory=list)     # s, the controller's tick (update + build + solve)
     events: list = field(default_factory=list)
     fallbacks: int = 0
     start_frame: Pose2D | None = None
@@ -70,6 +69,20 @@ class WalkLog:
 def pelvis_pose(q) -> Pose2D:
     """Planar pose of the pelvis from a configuration q (x, y and the heading of its x axis)."""
     return Pose2D(float(q[0]), float(q[1]), yaw_of(quat_to_matrix(q[3:7])))
+
+
+def standing_walking_loop(limits: StepLimits | None = None, gait: GaitParams | None = None,
+                          scenario: str = "standing", settle: float = 0.3) -> "WalkingLoop":
+    """A fresh EscherWorld (1 kHz) with the controller in charge after a joint hold, standing."""
+    from escher_core.control import MomentumController
+    from escher_core.control.sim_loop import ClosedLoop
+    from escher_core.sim.world import EscherWorld
+
+    loop = ClosedLoop(EscherWorld(scenario, physics_rate=1000.0), MomentumController())
+    loop.hold(0.3)
+    loop.handover()
+    loop.run(settle)
+    return WalkingLoop(loop, limits, gait)
 
 
 class WalkingLoop:
@@ -95,11 +108,13 @@ class WalkingLoop:
 
     def sense(self) -> FootSensing:
         m = self.ctrl.model
-        forces, heights = {}, {}
+        forces, heights, poses = {}, {}, {}
         for side in SIDES:
             forces[side] = float(self.world.ankle_wrench(side)[0][2])
-            heights[side] = float(m.contact_pose[foot(side)][0][2])
-        return FootSensing(forces, heights)
+            pos, R = m.contact_pose[foot(side)]
+            heights[side] = float(pos[2])
+            poses[side] = (float(pos[0]), float(pos[1]), float(pos[2]), yaw_of(R))
+        return FootSensing(forces, heights, poses)
 
     def walk(self, steps: list[Footstep], settle: float = 1.0,
              before_tick: Callable[[int, GaitCommand], None] | None = None) -> WalkLog:
@@ -129,6 +144,7 @@ class WalkingLoop:
             log.dcm.append(res.dcm)
             log.dcm_ref.append(res.dcm_ref)
             log.vrp.append(res.vrp)
+            log.solve_time.append(res.solve_time)
             log.events.extend((t,) + e for e in cmd.events)
             log.fallbacks += int(res.fallback)
             k += 1

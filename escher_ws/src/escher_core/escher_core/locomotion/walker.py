@@ -9,10 +9,10 @@ Contact switching. The lifting foot's force limit ramps 1 -> 0 before its lift-o
 foot's 0 -> 1 from the moment it is sensed on the ground. A touchdown is sensed from the ankle F/T
 normal force (>= touch_force) or, from the planned touchdown time on, the sole height from
 kinematics (<= touch_height above the ground); a foot loaded in the second part of its swing
-(after early_fraction) becomes a contact at once (early touchdown). A foot not sensed at its planned touchdown (late touchdown)
-keeps descending at probe_speed, up to probe_depth below the planned height, while the plan clock
-waits (the DCM does not move on to a foot that is not there); after max_delay the foot is taken as
-a contact anyway.
+(after early_fraction) becomes a contact at once (early touchdown). A foot not sensed at its
+planned touchdown (late touchdown) keeps descending at probe_speed, up to probe_depth below the
+planned height, while the plan clock waits (the DCM does not move on to a foot that is not
+there); after max_delay the foot is taken as a contact anyway.
 """
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from escher_core.locomotion.gait import WalkPlan, smooth_ramp
-from escher_core.locomotion.swing import SwingSample
+from escher_core.locomotion.swing import SwingSample, SwingTrajectory
 from escher_core.model.names import SIDES, foot
 
 DOUBLE_SUPPORT = "double_support"
@@ -41,11 +41,13 @@ class TouchdownParams:
 
 @dataclass
 class FootSensing:
-    """Per side ("left"/"right"): ankle F/T normal force (N, + when the ground pushes the foot up)
-    and the sole height above the ground (m, from kinematics); either may be missing."""
+    """Per side ("left"/"right"): ankle F/T normal force (N, + when the ground pushes the foot up),
+    the sole height above the ground (m, from kinematics) and the sole pose (x, y, z, yaw: m, rad,
+    world, from kinematics); any may be missing. A swing starts from the sensed sole pose."""
 
     normal_force: dict = field(default_factory=dict)
     sole_height: dict = field(default_factory=dict)
+    sole_pose: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -73,6 +75,8 @@ class Walker:
         self._wait = 0.0                              # s the plan clock has been held
         self._landed: dict[int, float] = {}           # step -> plan time of its touchdown
         self._late_since: float | None = None
+        self._swings = list(plan.swings)              # re-based on the sensed sole at lift-off
+        self._started: set[int] = set()
         self.steps_done = 0
 
     def plan_time(self, t: float) -> float:
@@ -107,6 +111,7 @@ class Walker:
                     self._hold(t, tm.touch)
                     tau = tm.touch
         tau = self.plan_time(t)
+        self._start_swings(tau, sensing)
         weights, swing = {}, {}
         for side in SIDES:
             w, sample = self._foot(side, tau, t)
@@ -139,6 +144,18 @@ class Walker:
         self._late_since = None
         events.append(("touchdown", k, kind))
 
+    def _start_swings(self, tau: float, sensing: FootSensing) -> None:
+        """At lift-off a swing starts where the sole really is (after an early touchdown on a
+        raised spot, or a landing a little off its footstep)."""
+        for j, tm in enumerate(self.plan.timings):
+            if j in self._started or tau < tm.lift:
+                continue
+            self._started.add(j)
+            pose = sensing.sole_pose.get(self.plan.steps[j].side)
+            if pose is not None:
+                sw = self._swings[j]
+                self._swings[j] = SwingTrajectory(pose, sw.end, sw.t0, sw.duration, sw.height, sw.lift, sw.land)
+
     def _hold(self, t: float, tau_hold: float) -> None:
         """Keep the plan clock at tau_hold (the planned touchdown) while a foot is late."""
         self._wait = t - self.t_start - tau_hold
@@ -158,7 +175,7 @@ class Walker:
                 return 1.0, None
             if tau < tm.lift:
                 return 1.0 - smooth_ramp((tau - (tm.lift - gp.ramp_down)) / gp.ramp_down), None
-            sample = plan.swings[j](tau)
+            sample = self._swings[j](tau)
             if self._late_since is not None:
                 depth = min(prm.probe_depth, prm.probe_speed * (t - self._late_since))
                 vz = -prm.probe_speed if depth < prm.probe_depth else 0.0
