@@ -21,6 +21,7 @@ import sys
 
 import numpy as np
 
+from escher_comms.hardware import EscherWorld
 from escher_core.locomotion import GaitParams, StepLimits
 from escher_core.locomotion.acceptance import GOALS, PUSH_DURATION, PUSH_NEWTONS, PUSH_STEP, SIX_STEPS
 from escher_core.locomotion.closed_loop import WalkingLoop, standing_walking_loop
@@ -45,7 +46,7 @@ def push_hook(wl: WalkingLoop, step: int, force: float, outward: bool, at: float
 
 
 def run(name: str, limits: StepLimits, gait: GaitParams, push_newtons: float, plot_dir: str | None) -> dict:
-    wl = standing_walking_loop(limits, gait)
+    wl = standing_walking_loop(EscherWorld("standing", physics_rate=1000.0), limits, gait)
     hook, record = None, None
     if name in ("forward", "turn", "sidestep"):
         steps = wl.plan_to(GOALS[name])

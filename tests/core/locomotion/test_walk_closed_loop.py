@@ -12,8 +12,13 @@ from escher_core.locomotion.closed_loop import standing_walking_loop
 from escher_core.locomotion.report import POSITION_TOLERANCE, YAW_TOLERANCE
 from escher_core.model.names import CONTACT_FRAMES, foot
 from escher_core.rotations import yaw_of
+from escher_core.sim.world import EscherWorld
 
 pytestmark = pytest.mark.slow
+
+
+def standing_world() -> EscherWorld:
+    return EscherWorld("standing", physics_rate=1000.0)
 
 LANDING_TOLERANCE = 0.02      # m: a sole lands this close to its footstep (and 2 deg)
 
@@ -45,7 +50,7 @@ def _check(wl, log, steps, got):
 
 
 def test_walks_2_m_forward_at_a_quarter_metre_per_second():
-    wl = standing_walking_loop()
+    wl = standing_walking_loop(standing_world())
     steps = wl.plan_to(GOALS["forward"])
     hook, got = _landings(wl)
     log = wl.walk(steps, before_tick=hook)
@@ -56,21 +61,21 @@ def test_walks_2_m_forward_at_a_quarter_metre_per_second():
 
 @pytest.mark.parametrize("goal", ["turn", "sidestep"])
 def test_turns_90_deg_and_sidesteps_0_5_m(goal):
-    wl = standing_walking_loop()
+    wl = standing_walking_loop(standing_world())
     steps = wl.plan_to(GOALS[goal])
     hook, got = _landings(wl)
     _check(wl, wl.walk(steps, before_tick=hook), steps, got)
 
 
 def test_explicit_six_step_list():
-    wl = standing_walking_loop()
+    wl = standing_walking_loop(standing_world())
     steps = wl.footsteps(SIX_STEPS)
     hook, got = _landings(wl)
     _check(wl, wl.walk(steps, before_tick=hook), steps, got)
 
 
 def test_60_N_lateral_push_in_single_support():
-    wl = standing_walking_loop()
+    wl = standing_walking_loop(standing_world())
     steps = wl.plan_to(GOALS["push"])
     pushed = {}
 
@@ -99,7 +104,7 @@ def test_60_N_lateral_push_in_single_support():
 def test_a_foot_meeting_a_raised_plate_early_becomes_a_contact():
     """A 15 mm plate where the third footstep lands (the plan assumes flat ground): the foot is
     loaded before its planned touchdown, the F/T load ends the swing early and the robot walks on."""
-    wl = standing_walking_loop()
+    wl = standing_walking_loop(standing_world())
     steps = wl.plan_to(GOALS["push"])
     s = steps[2]
     c = wl.world.client

@@ -1,6 +1,6 @@
 """Walking in the pure-Python closed loop (EscherWorld + MomentumController, no ROS).
 
-    wl = standing_walking_loop()          # EscherWorld("standing") + MomentumController, standing
+    wl = standing_walking_loop(world)     # world: an EscherWorld("standing") (from the hardware side)
     log = wl.walk(wl.plan_to(Pose2D(2.0, 0.0, 0.0)))
     print(log.report())
 
@@ -71,14 +71,15 @@ def pelvis_pose(q) -> Pose2D:
     return Pose2D(float(q[0]), float(q[1]), yaw_of(quat_to_matrix(q[3:7])))
 
 
-def standing_walking_loop(limits: StepLimits | None = None, gait: GaitParams | None = None,
-                          scenario: str = "standing", settle: float = 0.3) -> "WalkingLoop":
-    """A fresh EscherWorld (1 kHz) with the controller in charge after a joint hold, standing."""
+def standing_walking_loop(world, limits: StepLimits | None = None, gait: GaitParams | None = None,
+                          settle: float = 0.3) -> "WalkingLoop":
+    """A fresh world (an EscherWorld at 1 kHz, which the caller takes from the hardware side:
+    escher_comms.hardware, or escher_core.sim in tests) with a new controller in charge after a
+    joint hold, standing."""
     from escher_core.control import MomentumController
     from escher_core.control.sim_loop import ClosedLoop
-    from escher_core.sim.world import EscherWorld
 
-    loop = ClosedLoop(EscherWorld(scenario, physics_rate=1000.0), MomentumController())
+    loop = ClosedLoop(world, MomentumController())
     loop.hold(0.3)
     loop.handover()
     loop.run(settle)
@@ -125,7 +126,7 @@ class WalkingLoop:
         t0 = self.world.time
         walker = Walker(plan, t0, self.touchdown)
         self.plan, self.walker = plan, walker
-        self.ctrl.set_dcm_plan(walker.dcm)
+        self.ctrl.set_dcm_plan(walker.dcm, t0)
         log = WalkLog(start_frame=stance.frame, goal_frame=plan.final_stance.frame,
                       start_pelvis=pelvis_pose(self.world.state().q), steps=len(steps))
         wall0 = time.perf_counter()
@@ -133,7 +134,7 @@ class WalkingLoop:
         while True:
             t = self.world.time
             cmd = walker.update(t, self.sense())
-            self.ctrl.set_dcm_plan(walker.dcm)
+            self.ctrl.set_dcm_plan(walker.dcm, t)
             apply_command(self.ctrl, cmd)
             if before_tick is not None:
                 before_tick(k, cmd)
