@@ -69,6 +69,13 @@ comms_manager:
     read_only: true
     validation:
       gt_eq<>: [0.0]
+  robot_x_offset:
+    type: double
+    default_value: 0.0
+    description: "m added to the scenario's robot x (e.g. -1.0 starts 1 m further back from the box: escher demo --walk-in)"
+    read_only: true
+    validation:
+      bounds<>: [-10.0, 10.0]
   duration:
     type: double
     default_value: 0.0

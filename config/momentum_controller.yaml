@@ -27,6 +27,9 @@ momentum_controller:
       posture_legs: 0.0001        # legs (they serve the momentum task: CoM and pelvis set them)
       swing_foot: 100.0           # a foot in the air follows its swing trajectory (position)
       swing_foot_rotation: 30.0   # same, orientation
+      hand_pose: 30.0             # Cartesian teleop: a free palm follows its commanded pose (position)
+      hand_pose_rotation: 10.0    # same, orientation
+      look: 10.0                  # Look: the head's x axis to the commanded point (neck joints)
       lambda_qdd: 0.0001
       lambda_rho: 0.000001
     gains:
@@ -40,6 +43,12 @@ momentum_controller:
       swing_kd: 40.0              # 1/s
       swing_rotation_kp: 300.0    # 1/s^2, swing-foot orientation
       swing_rotation_kd: 35.0     # 1/s
+      hand_pose_kp: 200.0         # 1/s^2, palm position error feedback (Cartesian teleop)
+      hand_pose_kd: 28.0          # 1/s
+      hand_pose_rotation_kp: 200.0  # 1/s^2, palm orientation
+      hand_pose_rotation_kd: 28.0   # 1/s
+      look_kp: 100.0              # 1/s^2, gaze error feedback
+      look_kd: 20.0               # 1/s
     limits:
       hand_max_force: 150.0       # N, total force of one hand (sum of its rho)
       foot_max_force: 2000.0      # N, total force of one foot

@@ -122,3 +122,126 @@ motion_manager:
     description: "s; older joint states or odometry count as none"
     validation:
       gt<>: [0.0]
+  # walking and stepping (Table 3.1 Walk, Step): the step limits and default timing
+  # (escher_core.locomotion.footsteps.StepLimits; every walk_to goal and footstep list is checked
+  # against them). The issue's nominal 0.25 m and 0.8 + 0.2 s walk 2 m at 0.19 m/s; these defaults
+  # walk 2 m at 0.30 m/s (docs/usage.md).
+  max_step_length:
+    type: double
+    default_value: 0.30
+    description: "m, forward reach of a landing sole ahead of the other one (its frame)"
+    validation:
+      bounds<>: [0.05, 0.6]
+  max_step_backward:
+    type: double
+    default_value: 0.15
+    description: "m, the same backwards"
+    validation:
+      bounds<>: [0.0, 0.4]
+  step_width:
+    type: double
+    default_value: 0.20
+    description: "m, nominal lateral spacing of the two sole frames (the planner's)"
+    validation:
+      bounds<>: [0.12, 0.5]
+  min_step_width:
+    type: double
+    default_value: 0.16
+    description: "m, the smallest lateral spacing a step may land at"
+    validation:
+      bounds<>: [0.12, 0.5]
+  max_step_width:
+    type: double
+    default_value: 0.40
+    description: "m, the largest lateral spacing a step may land at"
+    validation:
+      bounds<>: [0.12, 0.8]
+  max_step_turn:
+    type: double
+    default_value: 0.3490658503988659
+    description: "rad, largest yaw of a landing sole relative to the other one (20 deg)"
+    validation:
+      bounds<>: [0.0, 0.8]
+  single_support:
+    type: double
+    default_value: 0.6
+    description: "s, default swing time of a step"
+    validation:
+      bounds<>: [0.3, 5.0]
+  double_support:
+    type: double
+    default_value: 0.15
+    description: "s, default double support between steps"
+    validation:
+      bounds<>: [0.05, 5.0]
+  max_steps:
+    type: int
+    default_value: 60
+    description: "most footsteps of one walk"
+    validation:
+      bounds<>: [1, 200]
+  walk_start_delay:
+    type: double
+    default_value: 0.1
+    description: "s of sim time between accepting a walk and its start (the plan reaches the controller first)"
+    validation:
+      bounds<>: [0.0, 5.0]
+  walk_ack_timeout:
+    type: double
+    default_value: 1.0
+    description: "s after a walk's start time without the controller's word on it: the walk failed"
+    validation:
+      gt<>: [0.0]
+  # Stand Cartesian Teleop, Look, Soft Stop (Table 3.1)
+  teleop_hand:
+    type: string
+    default_value: right_hand
+    description: "the hand motion_manager/hand_pose_target moves: left_hand or right_hand"
+    validation:
+      one_of<>: [["left_hand", "right_hand"]]
+  cartesian_speed:
+    type: double
+    default_value: 0.2
+    description: "m/s, mean palm speed of a Cartesian teleop move"
+    validation:
+      gt<>: [0.0]
+  cartesian_rotation_speed:
+    type: double
+    default_value: 1.0
+    description: "rad/s, mean palm turn rate of a Cartesian teleop move"
+    validation:
+      gt<>: [0.0]
+  cartesian_min_time:
+    type: double
+    default_value: 1.0
+    description: "s, shortest Cartesian teleop move"
+    validation:
+      gt<>: [0.0]
+  max_hand_reach:
+    type: double
+    default_value: 0.65
+    description: "m, largest distance of a palm target from its shoulder (the arm reaches 0.63 m)"
+    validation:
+      gt<>: [0.0]
+  soft_stop_posture:
+    type: string
+    default_value: nominal_stance
+    description: "the safe posture Soft Stop moves the arms to (escher_core.model.postures)"
+  soft_stop_speed:
+    type: double
+    default_value: 0.5
+    description: "rad/s, largest mean joint speed of the Soft Stop arm move"
+    validation:
+      gt<>: [0.0]
+  soft_stop_min_time:
+    type: double
+    default_value: 1.0
+    description: "s, shortest Soft Stop arm move"
+    validation:
+      gt<>: [0.0]
+  soft_stop_settle_time:
+    type: double
+    default_value: 0.5
+    description: "s after the Soft Stop move before stand"
+    validation:
+      gt_eq<>: [0.0]

@@ -23,10 +23,10 @@ import numpy as np
 
 from escher_comms.hardware import EscherWorld
 from escher_core.locomotion import GaitParams, StepLimits
-from escher_core.locomotion.acceptance import GOALS, PUSH_DURATION, PUSH_NEWTONS, PUSH_STEP, SIX_STEPS
+from escher_core.locomotion.acceptance import GOALS, PUSH_AT, PUSH_DURATION, PUSH_NEWTONS, PUSH_STEP, SIX_STEPS
 from escher_core.locomotion.closed_loop import WalkingLoop, standing_walking_loop
 
-def push_hook(wl: WalkingLoop, step: int, force: float, outward: bool, at: float = 0.3):
+def push_hook(wl: WalkingLoop, step: int, force: float, outward: bool, at: float = PUSH_AT):
     """Push the pelvis sideways for 0.1 s at `at` of step `step`'s swing; returns (hook, record)."""
     record = {}
 
@@ -67,10 +67,10 @@ def run(name: str, limits: StepLimits, gait: GaitParams, push_newtons: float, pl
     if plot_dir:
         from pathlib import Path
 
-        from escher_core.locomotion.plot import plot_walk
+        from escher_core.locomotion.plot import plot_walk_plan
 
         Path(plot_dir).mkdir(parents=True, exist_ok=True)
-        out["plot"] = str(plot_walk(wl.plan, wl.walker.dcm, log.t, log.com, log.dcm, log.vrp,
+        out["plot"] = str(plot_walk_plan(wl.plan, wl.walker.dcm, log.t, log.com, log.dcm, log.vrp,
                                     Path(plot_dir) / f"walk_{name}.png", title=f"closed loop: {name}"))
     if record is not None:
         out["push"] = record

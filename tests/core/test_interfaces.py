@@ -8,6 +8,7 @@ import pytest
 
 from escher_core import paths
 from escher_core.friction.lifecycle import RunCode
+from escher_core.locomotion.runner import WalkState
 from escher_core.motion.codes import MotionCode
 
 INTERFACES = paths.repo_root() / "escher_ws" / "src" / "escher_interfaces"
@@ -18,19 +19,21 @@ def constants(path) -> dict[str, int]:
     return {m.group(1): int(m.group(2)) for m in re.finditer(r"^uint8 ([A-Z_]+)=(\d+)", path.read_text(), re.M)}
 
 
-@pytest.mark.parametrize("msg,enum,skip", [("MotionState", MotionCode, set()), ("FrictionEstimate", RunCode, STATE_CONSTANTS)])
+@pytest.mark.parametrize("msg,enum,skip", [("MotionState", MotionCode, set()), ("FrictionEstimate", RunCode, STATE_CONSTANTS),
+                                           ("WalkStatus", WalkState, set())])
 def test_the_message_constants_are_the_core_codes(msg, enum, skip):
     found = {k: v for k, v in constants(INTERFACES / "msg" / f"{msg}.msg").items() if k not in skip}
     assert found == {c.name: c.value for c in enum}
 
 
-@pytest.mark.parametrize("srv", ["SetBehavior", "SetContact", "EstimateFriction"])
+@pytest.mark.parametrize("srv", ["SetBehavior", "SetContact", "EstimateFriction", "WalkTo", "Footsteps"])
 def test_every_answer_carries_a_code(srv):
     response = (INTERFACES / "srv" / f"{srv}.srv").read_text().split("---", 1)[1]
     assert re.search(r"^uint8 code\b", response, re.M)
 
 
 def test_the_generated_classes_carry_the_same_values():
-    from escher_interfaces.msg import FrictionEstimate, MotionState
+    from escher_interfaces.msg import FrictionEstimate, MotionState, WalkStatus
     assert all(getattr(MotionState, c.name) == c.value for c in MotionCode)
+    assert all(getattr(WalkStatus, c.name) == c.value for c in WalkState)
     assert all(getattr(FrictionEstimate, c.name) == c.value for c in RunCode)

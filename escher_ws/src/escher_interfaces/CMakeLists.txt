@@ -12,10 +12,18 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ContactSet.msg"
   "msg/HandWrenchSetpoint.msg"
   "msg/ControllerStatus.msg"
+  "msg/Footstep.msg"
+  "msg/FootstepPlan.msg"
+  "msg/WalkStatus.msg"
+  "msg/HandPoseTarget.msg"
+  "msg/LookTarget.msg"
+  "msg/PostureCommand.msg"
   "srv/EstimateFriction.srv"
   "srv/SetBehavior.srv"
   "srv/SetContact.srv"
   "srv/ApplyWrench.srv"
+  "srv/WalkTo.srv"
+  "srv/Footsteps.srv"
   DEPENDENCIES std_msgs geometry_msgs
 )
 

@@ -37,3 +37,30 @@ def test_an_arm_whose_hand_is_loaded_blends_to_the_legs_weight(model, config, mo
     np.testing.assert_array_equal(half[~right], free[~right])      # the left arm keeps its posture
     assert half[right][0] == pytest.approx(0.50005)
     assert right.sum() == left.sum() == 10
+
+
+def test_a_move_is_a_minimum_jerk_reference_and_a_released_group_gives_its_weight_away(model, config, moving_state):
+    q, v = moving_state
+    (task,) = PostureTask.for_robot(model, config)
+    q0 = task.q_ref.copy()
+    goal = q0 + 0.2
+    task.move_to(goal, 1.0, 2.0)
+    r, rd, _ = task.reference(2.0)
+    np.testing.assert_allclose(r, q0 + 0.1, atol=1e-12)
+    assert rd[0] == pytest.approx(1.875 * 0.2 / 2.0)
+    np.testing.assert_allclose(task.reference(3.5)[0], goal)
+    ctx = context(model, config, q, v, t=2.0)
+    qdd = solve_rows(task.term(ctx), ctx.layout.nx)
+    g = config.gains
+    np.testing.assert_allclose(qdd[6:model.nv], task.reference(2.0)[2] + g.posture_kp * (r - q[7:])
+                               + g.posture_kd * (rd - v[6:]), atol=1e-9)
+    right = arm_mask(model.joint_names, "right")
+    task.release("right_hand", 1.0)
+    w = task.term(ctx).weight
+    np.testing.assert_allclose(w[right], config.weights.posture_legs)
+    task.hold_group("right_hand", q[7:])
+    assert task.term(ctx).weight[right][0] == config.weights.posture
+    np.testing.assert_allclose(task.q_ref[right], q[7:][right])
+    np.testing.assert_allclose(task.q_ref[~right], goal[~right])
+    with pytest.raises(ValueError, match="posture group"):
+        task.release("tail", 1.0)

@@ -65,6 +65,10 @@ PATHS = {
     "freeze_manipulate": ["stand", "stand_manipulate", "freeze_manipulate"],
     "soft_stop": ["stand", "soft_stop"],
     "fall": ["stand", "<fall>"],
+    "walk": ["stand", "walk"],
+    "walk_manipulate": ["stand", "stand_manipulate", "walk_manipulate"],
+    "step": ["stand", "step"],
+    "step_manipulate": ["stand", "stand_manipulate", "step_manipulate"],
 }
 
 

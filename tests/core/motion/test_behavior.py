@@ -52,7 +52,7 @@ EXPECTED_LEGAL = {
     "step_manipulate": {"stand_manipulate", "step", "soft_stop", "freeze_manipulate", "fall"},
     "get_up": {"stand", "idle", "fall"},
 }
-UNSUPPORTED = {"walk", "walk_manipulate", "step", "step_manipulate", "get_up"}
+UNSUPPORTED = {"get_up"}
 REACHABLE = sorted(PATHS)
 
 

@@ -11,7 +11,7 @@ import importlib
 import sys
 
 # sub-command modules, imported lazily so that `escher three-link` does not load rclpy
-COMMANDS = ("three_link", "launch", "estimate", "demo", "bag", "support_region")
+COMMANDS = ("three_link", "launch", "estimate", "demo", "walk", "bag", "support_region")
 
 
 def build_parser() -> argparse.ArgumentParser:

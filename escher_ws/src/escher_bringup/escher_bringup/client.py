@@ -4,8 +4,8 @@ Names are escher_core.topics' (relative: a client in namespace /r1 talks to the 
 """
 from __future__ import annotations
 
-from escher_interfaces.msg import FrictionEstimate, MotionState
-from escher_interfaces.srv import EstimateFriction, SetBehavior, SetContact
+from escher_interfaces.msg import Footstep, FrictionEstimate, MotionState, WalkStatus
+from escher_interfaces.srv import ApplyWrench, EstimateFriction, Footsteps, SetBehavior, SetContact, WalkTo
 from geometry_msgs.msg import WrenchStamped
 from rcl_interfaces.srv import GetParameters
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -39,6 +39,11 @@ class GraphClient(Session):
         self.node.create_subscription(WrenchStamped, topics.ground_truth_hand(names.hand("right"), "wrench"),
                                       self._on_truth, 100)
         self.posture_pub = self.node.create_publisher(JointState, topics.POSTURE_TARGET, 10)
+        self.walk_status: WalkStatus | None = None
+        self.node.create_subscription(WalkStatus, topics.WALK_STATUS, self._on_walk_status, LATCHED)
+
+    def _on_walk_status(self, msg: WalkStatus) -> None:
+        self.walk_status = msg
 
     def _on_state(self, msg: MotionState) -> None:
         self.motion_state = msg
@@ -64,6 +69,36 @@ class GraphClient(Session):
         """`hand`: a hand contact (left_hand, right_hand)."""
         return self.call(SetContact, topics.SET_CONTACT,
                          SetContact.Request(hand=hand, in_contact=in_contact, normal_force=normal_force))
+
+    def walk_to(self, x: float, y: float, yaw: float, step_length: float = 0.0, step_duration: float = 0.0):
+        """walk_to (m, rad, in the stance frame); the response (success, code, message, plan_id, steps, duration)."""
+        return self.call(WalkTo, topics.WALK_TO, WalkTo.Request(x=float(x), y=float(y), yaw=float(yaw),
+                                                                step_length=float(step_length),
+                                                                step_duration=float(step_duration)))
+
+    def footsteps(self, steps):
+        """footsteps: (side, x, y, yaw) items in the stance frame (m, rad)."""
+        req = Footsteps.Request(steps=[Footstep(side=s, x=float(x), y=float(y), yaw=float(a)) for s, x, y, a in steps])
+        return self.call(Footsteps, topics.FOOTSTEPS, req)
+
+    def wait_walk(self, plan_id: int, timeout: float = 600.0) -> WalkStatus:
+        """Spin until the controller's walk `plan_id` is done or failed (or the robot fell); its last status."""
+        def over() -> bool:
+            s, m = self.walk_status, self.motion_state
+            fell = m is not None and m.behavior == "fall"
+            return fell or (s is not None and s.plan_id == plan_id and s.state in (WalkStatus.DONE, WalkStatus.FAILED))
+        if not self.spin_until(over, timeout):
+            raise GraphError(f"walk {plan_id} did not end within {timeout} s")
+        return self.walk_status
+
+    def push(self, link: str, force, duration: float):
+        """comms_manager/apply_wrench: a world force (N) on `link` for `duration` s."""
+        req = ApplyWrench.Request(link=link, duration=float(duration))
+        req.wrench.force.x, req.wrench.force.y, req.wrench.force.z = (float(f) for f in force)
+        res = self.call(ApplyWrench, topics.APPLY_WRENCH, req)
+        if not res.success:
+            raise GraphError(f"apply_wrench: {res.message}")
+        return res
 
     def wait_behavior(self, behavior: str, timeout: float = 120.0) -> bool:
         return self.spin_until(lambda: self.motion_state is not None and self.motion_state.behavior == behavior,

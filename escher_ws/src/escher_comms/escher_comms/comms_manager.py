@@ -10,8 +10,8 @@ robot is held by joint PD to the nominal stance (stand-prep) and the loop does n
 
 Names (escher_core.topics, relative; /clock absolute): published /clock, joint_states,
 left_ankle_ft/wrench, right_ankle_ft/wrench, pelvis_imu/imu, pelvis/odom,
-ground_truth/{left,right}_hand/{wrench,slip_velocity,sliding}, ground_truth/com (for tests and
-plots only). Subscribed: ~/effort_commands (sensor_msgs/JointState: name + effort).
+ground_truth/{left,right}_hand/{wrench,slip_velocity,sliding}, ground_truth/com,
+ground_truth/pelvis/odom (for tests, plots and a command's own report only). Subscribed: ~/effort_commands (sensor_msgs/JointState: name + effort).
 Services: ~/apply_wrench (escher_interfaces/ApplyWrench), ~/set_joint_hold (std_srvs/SetBool).
 Parameters: config/comms_manager.yaml.
 
@@ -67,8 +67,12 @@ def publish_if_heard(publisher, msg) -> None:
 
 
 def scenario_with_overrides(p: dict) -> Scenario:
-    """The scenario file, with the box friction overridden by the box_mu_s / box_mu_k parameters."""
+    """The scenario file, with the box friction overridden by the box_mu_s / box_mu_k parameters
+    and the robot moved along x by robot_x_offset."""
     scenario = load_scenario(p["scenario"])
+    dx = float(p["robot_x_offset"])
+    if dx:
+        scenario = dataclasses.replace(scenario, base_xy=(scenario.base_xy[0] + dx, scenario.base_xy[1]))
     mu_s, mu_k = float(p["box_mu_s"]), float(p["box_mu_k"])
     if mu_s <= 0 and mu_k <= 0:
         return scenario
@@ -114,6 +118,7 @@ class CommsManager(Node):
         self.pub_gt_sliding = {h: self.create_publisher(Bool, topics.ground_truth_hand(h, "sliding"), SENSOR_QOS)
                                for h in names.HANDS}
         self.pub_gt_com = self.create_publisher(PointStamped, topics.GROUND_TRUTH_COM, SENSOR_QOS)
+        self.pub_gt_odom = self.create_publisher(Odometry, topics.GROUND_TRUTH_ODOM, SENSOR_QOS)
         # taken directly in the loop (poll_commands): far cheaper than an executor spin per tick
         self.command_sub = self.create_subscription(JointState, topics.private(NODE, topics.EFFORT_COMMANDS),
                                                     self.on_command, COMMAND_QOS)
@@ -204,14 +209,7 @@ class CommsManager(Node):
             publish_if_heard(self.pub_clock, self.msg_clock)
         state = self.world.state()
         q, v = state.q, state.v
-
-        odom = self.msg_odom
-        odom.header.stamp = t
-        fill_vector(odom.pose.pose.position, q[0:3])
-        fill_quaternion(odom.pose.pose.orientation, q[3:7])
-        fill_vector(odom.twist.twist.linear, v[0:3])
-        fill_vector(odom.twist.twist.angular, v[3:6])
-        publish_if_heard(self.pub_odom, odom)
+        publish_if_heard(self.pub_odom, self.fill_odometry(t, q, v))
 
         for foot in names.FEET:
             msg = self.msg_ft[foot]
@@ -240,7 +238,20 @@ class CommsManager(Node):
         if self.tick % self.ground_truth_every == 0:
             self.publish_ground_truth(t)
 
+    def fill_odometry(self, t: Time, q, v) -> Odometry:
+        """The floating base (pose in world, twist in pelvis: Pinocchio's free-flyer v) in msg_odom."""
+        odom = self.msg_odom
+        odom.header.stamp = t
+        fill_vector(odom.pose.pose.position, q[0:3])
+        fill_quaternion(odom.pose.pose.orientation, q[3:7])
+        fill_vector(odom.twist.twist.linear, v[0:3])
+        fill_vector(odom.twist.twist.angular, v[3:6])
+        return odom
+
     def publish_ground_truth(self, t: Time) -> None:
+        if self.pub_gt_odom.get_subscription_count():
+            st = self.world.state()
+            self.pub_gt_odom.publish(self.fill_odometry(t, st.q, st.v))
         truth = self.world.ground_truth()
         for hand in names.HANDS:
             palm = truth.palms[names.SIDE_OF[hand]]

@@ -13,10 +13,15 @@ Subscribed:
   motion_manager/hand_task_weights ContactSet (transient local): hand contact task weight scales
   motion_manager/hand_wrench       escher_interfaces/HandWrenchSetpoint (transient local)
   friction_estimator/hand_wrench   escher_interfaces/HandWrenchSetpoint (volatile)
-  ~/posture_target, ~/com_target   joint teleop (JointState name + position), CoM shift (PointStamped)
+  ~/posture_target, ~/com_target   joint teleop (JointState name + position; taken in joint_teleop),
+                                   CoM shift (PointStamped)
+  left_ankle_ft/wrench, right_ankle_ft/wrench   touchdowns while walking (escher_control/walking.py)
+  motion_manager/footstep_plan, hand_pose, look_target, posture, state   walking and teleop
+                                   (escher_control/walking.py, teleop.py)
 Published:
   comms_manager/effort_commands    sensor_msgs/JointState (name + effort), stamp = the joint state's
   ~/status                         escher_interfaces/ControllerStatus
+  ~/walk_status                    escher_interfaces/WalkStatus (transient local, on change)
 Parameters: config/momentum_controller.yaml (all dotted names, e.g. friction.right_hand); every one
 can be changed at run time through the standard parameter services and is used from the next tick.
 
@@ -36,7 +41,7 @@ import threading
 import numpy as np
 import rclpy
 from escher_interfaces.msg import ContactSet, ControllerStatus, HandWrenchSetpoint
-from geometry_msgs.msg import PointStamped, Wrench
+from geometry_msgs.msg import PointStamped, Wrench, WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
@@ -51,6 +56,9 @@ from escher_core.model import names
 from escher_ros.conversions import fill_vector, fill_wrench
 from escher_ros.intake import IntakeThread, TakenByCaller, serialized, take, taken_by_intake
 from escher_ros.node_main import run_node
+
+from escher_control.teleop import TeleopBridge
+from escher_control.walking import WalkBridge
 
 RELIABLE = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
 LATCHED = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=2,
@@ -87,11 +95,17 @@ class MomentumControllerNode(Node):
                                                  callback_group=direct)
         self.joints_sub = self.create_subscription(JointState, topics.JOINT_STATES, taken_by_intake, RELIABLE,
                                                    callback_group=direct)
+        ankles = {f: self.create_subscription(WrenchStamped, topics.ANKLE_FT[f], taken_by_intake, RELIABLE,
+                                              callback_group=direct) for f in names.FEET}
         fast = [self.odom_sub, self.joints_sub,
                 self.create_subscription(HandWrenchSetpoint, topics.ESTIMATOR_HAND_WRENCH, taken_by_intake,
-                                         RELIABLE, callback_group=direct)]
+                                         RELIABLE, callback_group=direct), *ankles.values()]
         locked = functools.partial(serialized, self.lock)
+        # walking (the motion manager's footstep plans, run tick by tick) and teleoperation inputs
+        self.walk = WalkBridge(self, locked, ankles)
+        self.teleop = TeleopBridge(self, locked)
         self.intake = IntakeThread(self, fast, locked(self.on_fast_message), name="controller tick",
+                                   raw=self.walk.is_ankle,
                                    consequence="no more commands (the comms manager falls back to joint hold)")
         self.create_subscription(ContactSet, topics.CONTACT_SET, locked(self.on_contact_set), LATCHED)
         self.create_subscription(Bool, topics.CONTROLLER_ACTIVE, locked(self.on_mm_active), LATCHED)
@@ -127,7 +141,9 @@ class MomentumControllerNode(Node):
 
     # ------------------------------------------------------------------ inputs
     def on_fast_message(self, topic: str, msg) -> None:
-        if topic == self.joints_sub.topic_name:
+        if self.walk.is_ankle(topic):
+            self.walk.on_ankle(topic, msg)
+        elif topic == self.joints_sub.topic_name:
             self.catch_up_odom(msg.header.stamp)
             self.on_joint_states(msg)
         elif topic == self.odom_sub.topic_name:
@@ -172,7 +188,12 @@ class MomentumControllerNode(Node):
             self.get_logger().warn(f"hand wrench setpoint dropped: {err}")
 
     def on_posture_target(self, msg: JointState) -> None:
-        """Partial posture-task reference: the named joints move to `position` (rad), others keep theirs."""
+        """Joint teleop: a partial posture-task reference (the named joints to `position`, rad; the
+        others keep theirs), taken while the manipulation machine allows joint teleop."""
+        if not self.teleop.joint_teleop_allowed():
+            self.get_logger().warn(f"posture target dropped: the manipulation machine is {self.teleop.manipulation} "
+                                   "(joint teleop is taken in joint_teleop)", throttle_duration_sec=1.0)
+            return
         index = {n: i for i, n in enumerate(self.names)}
         unknown = [n for n in msg.name if n not in index]
         values = np.asarray(msg.position, dtype=float)
@@ -212,6 +233,7 @@ class MomentumControllerNode(Node):
         state = self._state(js)
         if state is None:
             return
+        self.walk.tick(self.ctrl, t)
         try:
             command = self.handover.command(self.ctrl, *state, t)
         except ValueError as err:     # malformed state: say so, send nothing for it
@@ -244,8 +266,9 @@ class MomentumControllerNode(Node):
             fill_wrench(w, res.wrenches[c][:3], res.wrenches[c][3:])
             s.desired_wrenches.append(w)
             s.friction.append(float(res.friction[c]))
-        fill_vector(s.com, res.com)
-        fill_vector(s.dcm, res.dcm)
+        for field, value in (("com", res.com), ("dcm", res.dcm), ("com_reference", res.com_ref),
+                             ("dcm_reference", res.dcm_ref), ("vrp_reference", res.vrp_ref), ("vrp", res.vrp)):
+            fill_vector(getattr(s, field), value)
         self.pub_status.publish(s)
 
 

@@ -37,6 +37,7 @@ SET_JOINT_HOLD = f"{COMMS_MANAGER}/set_joint_hold"
 # ground truth: tests, plots and a command's own report only; no node may subscribe
 GROUND_TRUTH = "ground_truth"
 GROUND_TRUTH_COM = f"{GROUND_TRUTH}/com"
+GROUND_TRUTH_ODOM = f"{GROUND_TRUTH}/pelvis/odom"    # the true floating base (a command's walk report)
 
 
 def ground_truth_hand(hand: str, quantity: str) -> str:
@@ -53,11 +54,20 @@ MOTION_HAND_WRENCH = f"{MOTION_MANAGER}/hand_wrench"
 HAND_TASK_WEIGHTS = f"{MOTION_MANAGER}/hand_task_weights"
 CONTROLLER_ACTIVE = f"{MOTION_MANAGER}/controller_active"
 SUSPEND_SLIP_SAFEGUARD = f"{MOTION_MANAGER}/suspend_slip_safeguard"
+WALK_TO = f"{MOTION_MANAGER}/walk_to"                    # service: walk to a pose of the stance frame
+FOOTSTEPS = f"{MOTION_MANAGER}/footsteps"                # service: step an explicit footstep list
+FOOTSTEP_PLAN = f"{MOTION_MANAGER}/footstep_plan"        # the walk the controller runs
+HAND_POSE_TARGET = f"{MOTION_MANAGER}/hand_pose_target"  # user -> motion manager (Cartesian teleop)
+LOOK_AT = f"{MOTION_MANAGER}/look_at"                    # user -> motion manager (Look)
+HAND_POSE = f"{MOTION_MANAGER}/hand_pose"                # motion manager -> controller (hand pose task)
+LOOK_TARGET = f"{MOTION_MANAGER}/look_target"            # motion manager -> controller (look task)
+POSTURE_COMMAND = f"{MOTION_MANAGER}/posture"            # motion manager -> controller (Freeze, Soft Stop)
 
 # momentum controller
 CONTROLLER_STATUS = f"{MOMENTUM_CONTROLLER}/status"
 POSTURE_TARGET = f"{MOMENTUM_CONTROLLER}/posture_target"
 COM_TARGET = f"{MOMENTUM_CONTROLLER}/com_target"
+WALK_STATUS = f"{MOMENTUM_CONTROLLER}/walk_status"
 
 # friction estimator
 ESTIMATE = f"{FRICTION_ESTIMATOR}/estimate"

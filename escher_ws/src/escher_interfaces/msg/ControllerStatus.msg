@@ -11,3 +11,7 @@ geometry_msgs/Wrench[] desired_wrenches    # per contact, contact frame
 float64[] friction     # mu per contact in use
 geometry_msgs/Point com
 geometry_msgs/Point dcm
+geometry_msgs/Point com_reference   # the DCM task's references (a walk's plan while walking)
+geometry_msgs/Point dcm_reference
+geometry_msgs/Point vrp_reference   # of the reference alone (eq. 3.5)
+geometry_msgs/Point vrp             # commanded (with the DCM feedback)

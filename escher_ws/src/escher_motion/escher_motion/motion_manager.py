@@ -5,8 +5,9 @@ A thin adapter around escher_core.motion.MotionManager. Ticks on joint_states (a
 support polygon and palm speeds. Names: escher_core.topics (relative; its own are private, ~/).
 
 Services:  ~/set_behavior (escher_interfaces/SetBehavior), ~/set_contact (SetContact),
-           ~/suspend_slip_safeguard (std_srvs/SetBool: true suspends, false resumes); every
-           answer carries a code (MotionState's constants) beside its message
+           ~/suspend_slip_safeguard (std_srvs/SetBool: true suspends, false resumes), ~/walk_to,
+           ~/footsteps (escher_motion/locomotion.py); every answer carries a code (MotionState's
+           constants) beside its message
 Published (reliable, transient-local, on change):
            ~/state (MotionState), ~/contact_set (ContactSet: contacts + loading weights the
            controller may use; empty in joint hold), ~/hand_wrench (HandWrenchSetpoint, one per hand,
@@ -34,10 +35,14 @@ from std_srvs.srv import SetBool
 from escher_core import messages, topics
 from escher_core.model import names
 from escher_core.motion import WARNINGS, MotionConfig, MotionManager, Reply
+from escher_core.motion.teleop import TeleopConfig
+from escher_core.motion.walking import WalkingConfig
 from escher_ros.conversions import fill_vector, time_from_seconds
 from escher_ros.intake import IntakeThread, TakenByCaller, serialized, taken_by_intake
 from escher_ros.node_main import run_node
 from escher_ros.parameters import NodeParameters
+
+from escher_motion.locomotion import LocomotionInterface
 
 NODE = topics.MOTION_MANAGER
 SENSOR_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
@@ -58,7 +63,8 @@ class MotionManagerNode(Node):
         self.params = NodeParameters(self)
         self.config = MotionConfig.from_parameters(self.params.values)
         self.update_period = 1.0 / self.params.values["update_rate"]
-        self.core = MotionManager(self.config)
+        self.core = MotionManager(self.config, WalkingConfig.from_parameters(self.params.values),
+                                  TeleopConfig.from_parameters(self.params.values))
         self.kinematics = self._load_kinematics(self.params.values["urdf"])
         self.joint_order = messages.JointOrder(self.kinematics.joint_names) if self.kinematics else None
 
@@ -83,6 +89,8 @@ class MotionManagerNode(Node):
         self.create_service(SetBehavior, private(topics.SET_BEHAVIOR), serialized(self.lock, self.on_set_behavior))
         self.create_service(SetContact, private(topics.SET_CONTACT), serialized(self.lock, self.on_set_contact))
         self.create_service(SetBool, private(topics.SUSPEND_SLIP_SAFEGUARD), serialized(self.lock, self.on_suspend))
+        # walking (walk_to, footsteps, the controller's walk status) and teleoperation (hand pose, look)
+        self.locomotion = LocomotionInterface(self, lambda callback: serialized(self.lock, callback))
         self.odom: Odometry | None = None
         self.odom_data: bytes | None = None   # newer odometry, serialized, not yet needed by a tick
         self.last_tick: float | None = None
@@ -138,6 +146,7 @@ class MotionManagerNode(Node):
                 try:
                     q, v, _ = messages.robot_state(self.odom, msg, self.joint_order)
                     inputs = self.kinematics.inputs(q, v)
+                    inputs.walk_status = self.locomotion.status
                 except ValueError as err:
                     self.get_logger().warn(f"state estimate skipped: {err}", throttle_duration_sec=2.0)
         out = self.core.tick(t, inputs)
@@ -188,7 +197,8 @@ class MotionManagerNode(Node):
         stamp = time_from_seconds(out.t) if out.t is not None else self.get_clock().now().to_msg()
         hands = out.hand_contacts
         state_key = (out.behavior, out.locomotion, out.manipulation, out.attention,
-                     tuple(sorted(hands.items())), out.message, out.code)
+                     tuple(sorted(hands.items())), out.message, out.code, out.gait_phase, out.plan_id,
+                     out.steps_done, out.steps_planned)
         if self._changed("state", state_key, force):
             msg = MotionState()
             msg.header.stamp = stamp
@@ -197,6 +207,8 @@ class MotionManagerNode(Node):
             msg.contacts = list(hands)
             msg.contact_weights = [float(w) for w in hands.values()]
             msg.message, msg.code = out.message, int(out.code)
+            msg.gait_phase, msg.plan_id = out.gait_phase, int(out.plan_id)
+            msg.steps_done, msg.steps_planned = int(out.steps_done), int(out.steps_planned)
             self.pub_state.publish(msg)
         if self._changed("contacts", tuple(out.contacts.items()), force):
             msg = ContactSet(names=list(out.contacts), weights=[float(w) for w in out.contacts.values()])
@@ -216,6 +228,7 @@ class MotionManagerNode(Node):
             self.pub_task.publish(msg)
         if self._changed("active", out.controller_active, force):
             self.pub_active.publish(Bool(data=bool(out.controller_active)))
+        self.locomotion.publish(out, stamp)
 
 
 def main(argv: list[str] | None = None) -> int:

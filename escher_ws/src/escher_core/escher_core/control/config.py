@@ -44,6 +44,9 @@ class Weights:
     posture_legs: float = 1e-4
     swing_foot: float = 100.0
     swing_foot_rotation: float = 30.0
+    hand_pose: float = 30.0
+    hand_pose_rotation: float = 10.0
+    look: float = 10.0
     lambda_qdd: float = 1e-4
     lambda_rho: float = 1e-6
 
@@ -60,6 +63,12 @@ class Gains:
     swing_kd: float = 40.0
     swing_rotation_kp: float = 300.0
     swing_rotation_kd: float = 35.0
+    hand_pose_kp: float = 200.0
+    hand_pose_kd: float = 28.0
+    hand_pose_rotation_kp: float = 200.0
+    hand_pose_rotation_kd: float = 28.0
+    look_kp: float = 100.0
+    look_kd: float = 20.0
 
 
 @dataclass

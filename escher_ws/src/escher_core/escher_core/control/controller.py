@@ -29,6 +29,7 @@ from escher_core.control.config import ControllerConfig
 from escher_core.control.qp import WholeBodyQP
 from escher_core.control.result import ControllerResult
 from escher_core.control.tasks import TASKS, QpLayout, Task, TaskContext
+from escher_core.control.tasks.posture import NECK
 from escher_core.model import RobotModel
 from escher_core.model.names import CONTACTS, FEET, check_contact, check_hand
 from escher_core.model.postures import posture_vector
@@ -97,15 +98,55 @@ class MomentumController:
             raise ValueError(f"hand task weight must be in [0, 1], got {scale}")
         self.contacts[check_hand(hand)].task_scale = scale
 
-    def set_posture_reference(self, posture) -> None:
-        """Posture-task reference: a posture name, a name->angle dict or a (38,) vector (rad)."""
+    def _posture_array(self, posture) -> np.ndarray:
+        """A posture name, a name->angle dict or a (38,) vector (rad) as a (38,) vector."""
         if isinstance(posture, (np.ndarray, list, tuple)):
             qr = np.asarray(posture, dtype=float)
-            if qr.shape != (self.model.nj,):
-                raise ValueError(f"posture vector must have {self.model.nj} entries, got {qr.shape}")
-        else:
-            qr = posture_vector(posture, self.model.joint_names)
-        self.tasks["posture"].q_ref = qr.copy()
+            if qr.shape != (self.model.nj,) or not np.all(np.isfinite(qr)):
+                raise ValueError(f"posture vector must have {self.model.nj} finite entries, got {qr.shape}")
+            return qr.copy()
+        return posture_vector(posture, self.model.joint_names)
+
+    def set_posture_reference(self, posture) -> None:
+        """Posture-task reference: a posture name, a name->angle dict or a (38,) vector (rad)."""
+        self.tasks["posture"].set_reference(self._posture_array(posture))
+
+    def move_posture(self, posture, t: float, duration: float) -> None:
+        """Move the posture reference to `posture` (as set_posture_reference) by a minimum-jerk
+        move over `duration` s from t (s)."""
+        self.tasks["posture"].move_to(self._posture_array(posture), t, duration)
+
+    def set_hand_pose(self, hand: str, position, rotation, t: float, duration: float) -> None:
+        """Move a free hand's palm frame to (position (3,) m, rotation (3, 3)), world, over
+        `duration` s from t (s), and hold it there (Cartesian teleop); its arm leaves the posture task."""
+        hand = check_hand(hand)
+        self.tasks[f"hand_pose.{hand}"].set(position, rotation, t, duration, self.model.contact_pose[hand])
+        self.tasks["posture"].release(hand, 1.0)
+
+    def release_hand_pose(self, hand: str, hold: bool = True) -> None:
+        """No hand pose target: the arm goes back to the posture task, holding where it is (hold)
+        or following the posture reference (e.g. one the motion manager sends with the release)."""
+        hand = check_hand(hand)
+        task = self.tasks[f"hand_pose.{hand}"]
+        if task.move is not None:
+            task.release()
+            if hold:
+                self.tasks["posture"].hold_group(hand, self.model.q[7:])
+            else:
+                self.tasks["posture"].release(hand, 0.0)
+
+    def set_look_target(self, target, hold: bool = True) -> None:
+        """Point the head at `target` (3,) m, world (the look task); None: the neck goes back to the
+        posture task, holding where it is (hold) or following the posture reference."""
+        task = self.tasks["look"]
+        was = task.target is not None
+        task.set(target)
+        if target is not None:
+            self.tasks["posture"].release(NECK, 1.0)
+        elif was and hold:
+            self.tasks["posture"].hold_group(NECK, self.model.q[7:])
+        elif was:
+            self.tasks["posture"].release(NECK, 0.0)
 
     def set_com_target(self, target, t: float, duration: float | None = None) -> None:
         """Move the CoM reference to `target` (m, world) by a minimum-jerk shift from now."""
@@ -209,6 +250,7 @@ class MomentumController:
             res.dcm = lip.dcm(m.com, m.vcom, dcm_task.omega)
             res.dcm_ref = dcm_task.xi_ref.copy()
             res.vrp = dcm_task.r_vrp.copy()
+            res.com_ref, res.vrp_ref = dcm_task.c_ref.copy(), dcm_task.vrp_ref.copy()
 
     # ------------------------------------------------------------------ joint PD (hold, fallback)
     def _joint_pd(self, q, v) -> np.ndarray:

@@ -26,4 +26,6 @@ class ControllerResult:
     vcom: np.ndarray = field(default_factory=lambda: np.zeros(3))
     dcm: np.ndarray = field(default_factory=lambda: np.zeros(3))
     dcm_ref: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    vrp: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    vrp: np.ndarray = field(default_factory=lambda: np.zeros(3))         # commanded (with the DCM feedback)
+    com_ref: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    vrp_ref: np.ndarray = field(default_factory=lambda: np.zeros(3))     # of the reference alone (eq. 3.5)

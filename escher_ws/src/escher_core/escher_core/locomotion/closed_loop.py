@@ -4,8 +4,9 @@
     log = wl.walk(wl.plan_to(Pose2D(2.0, 0.0, 0.0)))
     print(log.report())
 
-The walker reads what the robot senses: the ankle F/T normal forces and the sole heights from the
-controller's kinematics (never the simulator's ground truth).
+The walk runs through the controller node's own WalkRunner (runner.py); it reads what the robot
+senses: the ankle F/T normal forces and the sole poses from the controller's kinematics (never the
+simulator's ground truth).
 """
 from __future__ import annotations
 
@@ -15,29 +16,13 @@ from dataclasses import dataclass, field
 
 from escher_core.locomotion.footsteps import (Footstep, Pose2D, Stance, StepLimits, steps_from_stance_frame,
                                               validate_footsteps)
-from escher_core.locomotion.gait import GaitParams, WalkPlan
+from escher_core.locomotion.gait import GaitParams
 from escher_core.locomotion.planner import plan_footsteps
 from escher_core.locomotion.report import FALL_HEIGHT, WalkReport, walk_report
-from escher_core.locomotion.walker import FootSensing, GaitCommand, TouchdownParams, Walker
-from escher_core.model.names import FEET, SIDES, foot
+from escher_core.locomotion.runner import WalkRequest, WalkRunner, WalkState, stance_from_model
+from escher_core.locomotion.walker import GaitCommand, TouchdownParams
+from escher_core.model.names import SIDES
 from escher_core.rotations import quat_to_matrix, yaw_of
-
-
-def stance_from_model(model) -> Stance:
-    """The soles' placements (world) at the model's last update."""
-    feet = {}
-    for side in SIDES:
-        p, R = model.contact_pose[foot(side)]
-        feet[side] = Footstep(side, float(p[0]), float(p[1]), yaw_of(R), float(p[2]))
-    return Stance(feet)
-
-
-def apply_command(ctrl, cmd: GaitCommand) -> None:
-    """Hand one gait command to the controller: contact weights, swing targets, pelvis heading."""
-    ctrl.set_contact_weights(cmd.contact_weights)
-    for f in FEET:
-        ctrl.set_swing_target(f, cmd.swing.get(f))
-    ctrl.set_pelvis_yaw(cmd.pelvis_yaw)
 
 
 @dataclass
@@ -107,35 +92,31 @@ class WalkingLoop:
         stance = self.stance()
         return validate_footsteps(steps_from_stance_frame(items, stance), stance, self.limits)
 
-    def sense(self) -> FootSensing:
-        m = self.ctrl.model
-        forces, heights, poses = {}, {}, {}
-        for side in SIDES:
-            forces[side] = float(self.world.ankle_wrench(side)[0][2])
-            pos, R = m.contact_pose[foot(side)]
-            heights[side] = float(pos[2])
-            poses[side] = (float(pos[0]), float(pos[1]), float(pos[2]), yaw_of(R))
-        return FootSensing(forces, heights, poses)
+    def foot_forces(self) -> dict:
+        """The ankle F/T normal forces (N, + when the ground pushes the foot up), by side."""
+        return {side: float(self.world.ankle_wrench(side)[0][2]) for side in SIDES}
 
     def walk(self, steps: list[Footstep], settle: float = 1.0,
              before_tick: Callable[[int, GaitCommand], None] | None = None) -> WalkLog:
-        """Walk `steps` from the current stance, then stand `settle` s; returns the log."""
+        """Walk `steps` from the current stance (the controller's WalkRunner, as in the node), then
+        stand `settle` s; returns the log."""
         stance = self.stance()
-        com0 = self.ctrl.model.com.copy()
-        plan = WalkPlan.build(steps, stance, com0, self.limits, self.gait)
         t0 = self.world.time
-        walker = Walker(plan, t0, self.touchdown)
-        self.plan, self.walker = plan, walker
-        self.ctrl.set_dcm_plan(walker.dcm, t0)
-        log = WalkLog(start_frame=stance.frame, goal_frame=plan.final_stance.frame,
-                      start_pelvis=pelvis_pose(self.world.state().q), steps=len(steps))
+        runner = WalkRunner(self.gait, self.touchdown, self.limits)
+        self.runner = runner
+        runner.request(WalkRequest(1, tuple(steps), t0))
+        log = WalkLog(start_frame=stance.frame, start_pelvis=pelvis_pose(self.world.state().q), steps=len(steps))
         wall0 = time.perf_counter()
         k, done_at = 0, None
         while True:
             t = self.world.time
-            cmd = walker.update(t, self.sense())
-            self.ctrl.set_dcm_plan(walker.dcm, t)
-            apply_command(self.ctrl, cmd)
+            status = runner.tick(self.ctrl, t, self.foot_forces())
+            if status.state == WalkState.FAILED:
+                raise RuntimeError(status.message)
+            cmd = runner.last_command
+            if k == 0:
+                self.plan, self.walker = runner.plan, runner.walker
+                log.goal_frame = runner.plan.final_stance.frame
             if before_tick is not None:
                 before_tick(k, cmd)
             res = self.loop.tick()
@@ -146,10 +127,11 @@ class WalkingLoop:
             log.dcm_ref.append(res.dcm_ref)
             log.vrp.append(res.vrp)
             log.solve_time.append(res.solve_time)
-            log.events.extend((t,) + e for e in cmd.events)
+            if done_at is None:
+                log.events.extend((t,) + e for e in cmd.events)
             log.fallbacks += int(res.fallback)
             k += 1
-            if cmd.done and done_at is None:
+            if status.state == WalkState.DONE and done_at is None:
                 done_at = t
                 log.duration, log.finished = t - t0, True
             if done_at is not None and t - done_at >= settle:
@@ -157,10 +139,8 @@ class WalkingLoop:
             z = self.world.state().q[2]
             log.min_pelvis_height = min(log.min_pelvis_height, z)
             if z < FALL_HEIGHT:                           # fell: stop
+                runner.abort(self.ctrl, "fell")
                 break
         log.wall_time = time.perf_counter() - wall0
         log.end_pelvis = pelvis_pose(self.world.state().q)
-        for f in FEET:
-            self.ctrl.set_swing_target(f, None)
-        self.ctrl.set_dcm_plan(None, self.world.time)
         return log

@@ -19,9 +19,10 @@ import numpy as np
 
 from escher_core.locomotion.dcm_plan import DcmPlan, plan_dcm
 from escher_core.locomotion.footsteps import LATERAL_SIGN, OTHER, Footstep, Pose2D, Stance, StepLimits
-from escher_core.locomotion.height import HeightPlan, HeightSegment, min_jerk
+from escher_core.locomotion.height import HeightPlan, HeightSegment
 from escher_core.locomotion.swing import SwingTrajectory
 from escher_core.rotations import wrap_angle
+from escher_core.trajectory import min_jerk
 
 
 @dataclass(frozen=True)
@@ -58,6 +59,25 @@ class StepTiming:
     end: float
 
 
+def step_timings(steps, limits: StepLimits, params: GaitParams) -> list[StepTiming]:
+    """Plan times of every step: the initial transfer, then per step its single support and the
+    double support after it (the step's own times, else the limits' defaults; the last one is the
+    final transfer), on the plan's sampling grid."""
+    dt = params.dt
+    q = lambda x: round(round(x / dt) * dt, 9)  # noqa: E731  (times on the sampling grid)
+    t = q(params.initial_transfer)
+    timings = []
+    for k, s in enumerate(steps):
+        ss = s.single_support if s.single_support is not None else limits.single_support
+        last = k == len(steps) - 1
+        ds = params.final_transfer if last else (s.double_support if s.double_support is not None
+                                                  else limits.double_support)
+        lift, touch = t, q(t + ss)
+        t = q(touch + ds)
+        timings.append(StepTiming(lift, touch, t))
+    return timings
+
+
 def smooth_ramp(x: float) -> float:
     """0 -> 1 minimum-jerk ramp for x in [0, 1] (clipped)."""
     return float(min_jerk(x)[0])
@@ -92,22 +112,13 @@ class WalkPlan:
         params = params or GaitParams()
         com0 = np.asarray(com0, dtype=float).reshape(3)
         dt = params.dt
-        q = lambda x: round(round(x / dt) * dt, 9)  # noqa: E731  (times on the sampling grid)
-        t = q(params.initial_transfer)
-        timings, swings, stances = [], [], [stance]
-        for k, s in enumerate(steps):
-            ss = s.single_support if s.single_support is not None else limits.single_support
-            last = k == len(steps) - 1
-            ds = params.final_transfer if last else (s.double_support if s.double_support is not None
-                                                      else limits.double_support)
-            lift, touch = t, q(t + ss)
-            end = q(touch + ds)
-            timings.append(StepTiming(lift, touch, end))
+        timings = step_timings(steps, limits, params)
+        swings, stances = [], [stance]
+        for s, tm in zip(steps, timings):
             before = stances[-1].feet[s.side]
             swings.append(SwingTrajectory((before.x, before.y, before.z, before.yaw), (s.x, s.y, s.z, s.yaw),
-                                          lift, touch - lift, params.swing_height))
+                                          tm.lift, tm.touch - tm.lift, params.swing_height))
             stances.append(stances[-1].after(s))
-            t = end
         # eCMPs: the stance foot of every step, then the final stance with the CoM's start offset
         points = []
         for k, s in enumerate(steps):

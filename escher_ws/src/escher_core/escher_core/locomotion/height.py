@@ -16,14 +16,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from escher_core.trajectory import min_jerk
+
 GRAVITY = 9.81   # m/s^2
-
-
-def min_jerk(s):
-    """Minimum-jerk blend (p, dp/ds, d2p/ds2) for s in [0, 1] (clipped): 10s^3 - 15s^4 + 6s^5."""
-    s = np.clip(s, 0.0, 1.0)
-    return (10 * s**3 - 15 * s**4 + 6 * s**5, 30 * s**2 - 60 * s**3 + 30 * s**4,
-            60 * s - 180 * s**2 + 120 * s**3)
 
 
 @dataclass(frozen=True)

@@ -10,25 +10,13 @@ At s = 0 and s = 1 every rate and acceleration is zero.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from escher_core.locomotion.height import min_jerk
 from escher_core.rotations import rot_z, wrap_angle
+from escher_core.trajectory import FrameReference, min_jerk
 
 
-@dataclass(frozen=True)
-class SwingSample:
-    """Sole frame reference: position (3,) m, velocity m/s, acceleration m/s^2 (world), rotation
-    (3, 3), angular velocity rad/s and angular acceleration rad/s^2 (world)."""
-
-    position: np.ndarray
-    velocity: np.ndarray
-    acceleration: np.ndarray
-    rotation: np.ndarray
-    angular_velocity: np.ndarray
-    angular_acceleration: np.ndarray
+SwingSample = FrameReference     # the sole frame's reference at one time (world)
 
 
 class SwingTrajectory:

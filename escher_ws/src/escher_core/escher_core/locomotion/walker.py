@@ -27,6 +27,12 @@ from escher_core.model.names import SIDES, foot
 DOUBLE_SUPPORT = "double_support"
 SINGLE_SUPPORT = {"left": "single_support_left", "right": "single_support_right"}  # by stance foot
 DONE = "done"
+# the phases of the locomotion machine while walking or stepping (MotionState.gait_phase): standing
+# (no walk, or one finished), the double supports (the initial transfer too), the single supports
+# by stance foot, and stopping (the final transfer: every step landed, the DCM coming to rest)
+STANDING = "standing"
+STOPPING = "stopping"
+GAIT_PHASES = (STANDING, DOUBLE_SUPPORT, SINGLE_SUPPORT["left"], SINGLE_SUPPORT["right"], STOPPING)
 
 
 @dataclass(frozen=True)

@@ -27,6 +27,9 @@ SIDE_OF: dict[str, str] = {c: c.split("_", 1)[0] for c in CONTACTS}   # contact 
 WORLD_FRAME = "world"
 BASE_FRAME = "pelvis"
 IMU_FRAME = "pelvis_imu"
+HEAD_FRAME = "head"          # the head link: x forward (the gaze of Look), on the neck_pitch axis
+CHEST_FRAME = "chest"        # the neck's parent link (Look's reach is checked in its frame)
+SHOULDER_FRAMES: dict[str, str] = {"left_hand": "l_shoulder_pitch", "right_hand": "r_shoulder_pitch"}
 CONTACT_FRAMES: dict[str, str] = {"left_foot": "l_sole", "right_foot": "r_sole",
                                   "left_hand": "l_palm", "right_hand": "r_palm"}
 ANKLE_FT_FRAMES: dict[str, str] = {"left_foot": "l_ankle_ft", "right_foot": "r_ankle_ft"}

@@ -260,6 +260,21 @@ class RobotModel:
         oMf = self.data.oMf[self.model.getFrameId(frame)]
         return oMf.translation.copy(), oMf.rotation.copy()
 
+    def frame_motion(self, frame: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(position (3,), rotation (3, 3), Jacobian J (6, nv), J_dot v (6,), velocity (6,)) of any
+        model frame at the last update(), in world axes at the frame origin (LOCAL_WORLD_ALIGNED):
+        what the contact frames have every tick, for one more frame (e.g. the head)."""
+        m, d = self.model, self.data
+        fid = m.getFrameId(frame)
+        if fid >= len(m.frames):
+            raise ValueError(f"robot model has no frame {frame!r}")
+        oMf = d.oMf[fid]
+        J = pin.getFrameJacobian(m, d, fid, _LWA)
+        acc = pin.getFrameClassicalAcceleration(m, d, fid, _LWA)
+        vel = pin.getFrameVelocity(m, d, fid, _LWA)
+        return (oMf.translation.copy(), oMf.rotation.copy(), J if self._identity_order else J[:, self._v_to_user],
+                np.concatenate([acc.linear, acc.angular]), np.concatenate([vel.linear, vel.angular]))
+
     def gravity_torques(self, q: np.ndarray) -> np.ndarray:
         """Generalized gravity vector g(q) (nv,) in user order (base rows included)."""
         q, _ = self.check_state(q, np.zeros(self.nv))

@@ -30,12 +30,12 @@ BEHAVIORS: tuple[str, ...] = tuple(TABLE_3_1)
 
 # Behaviors whose motion is not built: refused, never faked.
 NOT_SUPPORTED: dict[str, str] = {
-    "walk": "walking needs a footstep planner and swing-foot control, which are not built",
-    "walk_manipulate": "walking needs a footstep planner and swing-foot control, which are not built",
-    "step": "stepping needs swing-foot control, which is not built",
-    "step_manipulate": "stepping needs swing-foot control, which is not built",
     "get_up": "getting up from the ground needs a get-up motion, which is not built",
 }
+
+# Behaviors in which the locomotion machine walks (walk_to) or steps (an explicit footstep list).
+WALKING: frozenset[str] = frozenset({"walk", "walk_manipulate"})
+STEPPING: frozenset[str] = frozenset({"step", "step_manipulate"})
 
 # Behaviors in which the momentum controller is not active: the robot is in joint hold.
 JOINT_HOLD: frozenset[str] = frozenset({"stand_prep", "idle", "fall"})
@@ -63,18 +63,19 @@ TRANSITIONS: dict[str, dict[str, str]] = {
     # balancing on the feet
     "stand": {"stand_manipulate": STABLE_STAND, "stand_cartesian_teleop": STABLE_STAND,
               "freeze": REQUEST, "soft_stop": REQUEST, "stand_prep": REQUEST,
-              "walk": REQUEST, "step": REQUEST, **_ALL_FALL},
+              "walk": STABLE, "step": STABLE, **_ALL_FALL},
     "stand_manipulate": {"stand": REQUEST, "stand_cartesian_teleop": REQUEST,
                          "multi_contact": HAND_CONTACT, "freeze_manipulate": REQUEST,
-                         "soft_stop": REQUEST, "walk_manipulate": REQUEST,
-                         "step_manipulate": REQUEST, **_ALL_FALL},
+                         "soft_stop": REQUEST, "walk_manipulate": STABLE,
+                         "step_manipulate": STABLE, **_ALL_FALL},
     "stand_cartesian_teleop": {"stand": REQUEST, "stand_manipulate": REQUEST,
                                "freeze": REQUEST, "soft_stop": REQUEST, **_ALL_FALL},
     "multi_contact": {"stand_manipulate": DELOAD, **_ALL_FALL},
     "freeze": {"stand": REQUEST, **_ALL_FALL},
     "freeze_manipulate": {"stand_manipulate": REQUEST, "freeze": REQUEST, **_ALL_FALL},
     "soft_stop": {"stand": REQUEST, "stand_manipulate": REQUEST, **_ALL_FALL},
-    # not supported yet (unreachable)
+    # walking and stepping: left only while standing between walks (the manager refuses while one runs,
+    # except between a behavior and its _manipulate twin: the legs go on)
     "walk": {"stand": REQUEST, "walk_manipulate": REQUEST, "soft_stop": REQUEST,
              "freeze": REQUEST, **_ALL_FALL},
     "walk_manipulate": {"stand_manipulate": REQUEST, "walk": REQUEST, "soft_stop": REQUEST,
@@ -82,6 +83,7 @@ TRANSITIONS: dict[str, dict[str, str]] = {
     "step": {"stand": REQUEST, "soft_stop": REQUEST, "freeze": REQUEST, **_ALL_FALL},
     "step_manipulate": {"stand_manipulate": REQUEST, "step": REQUEST, "soft_stop": REQUEST,
                         "freeze_manipulate": REQUEST, **_ALL_FALL},
+    # not supported yet (unreachable)
     "get_up": {"stand": STABLE, "idle": REQUEST, **_ALL_FALL},
 }
 
@@ -125,7 +127,7 @@ class BehaviorMachine:
 
     def __init__(self, initial: str = "stand_prep", t: float | None = None):
         initial = normalize_behavior(initial)
-        if initial in NOT_SUPPORTED or initial in ("fall", "multi_contact"):
+        if initial in NOT_SUPPORTED or initial in ("fall", "multi_contact") or initial in WALKING | STEPPING:
             raise ValueError(f"initial behavior must be one that can be entered directly, got {initial!r}")
         self.state = initial
         self.entered_at = t

@@ -13,7 +13,7 @@ class MotionCode(IntEnum):
     OK = 0                     # the request is done or under way
     # refusals (nothing changed)
     INVALID_REQUEST = 1        # a malformed value (behavior, hand, in_contact, normal_force)
-    NOT_SUPPORTED = 2          # a behavior whose motion is not built (walk, step, get_up)
+    NOT_SUPPORTED = 2          # a behavior whose motion is not built (get_up)
     ILLEGAL_TRANSITION = 3     # not in the transition table from the current behavior
     DETECTION_ONLY = 4         # fall is entered by detection, never by request
     NO_STATE_ESTIMATE = 5      # no fresh DCM, support polygon or hand velocity yet: retry later
@@ -25,6 +25,9 @@ class MotionCode(IntEnum):
     FORCE_LIMIT = 11           # normal_force over max_normal_force
     HAND_MOVING = 12           # the hand moves faster than the slip threshold: hold it still first
     NOT_IN_CONTACT = 13        # a release of a hand that is not in contact
+    BEYOND_LIMITS = 14         # a walk goal or footstep beyond the step limits
+    WALKING = 15               # a walk or step list is under way: wait until it ends
+    OUT_OF_REACH = 16          # a Cartesian teleop or look target the arm or neck cannot reach
     # what made the motion state change (MotionState.code)
     STARTED = 20
     REQUESTED = 21             # a request changed the behavior or a hand contact
@@ -34,12 +37,17 @@ class MotionCode(IntEnum):
     HAND_RELEASED = 25         # a hand deloaded to 0 N and released; the last one ends multi_contact
     TIME_WENT_BACK = 26        # sim time went back (a reset): the ramps hold
     AUTO_STAND = 27            # auto_stand_time reached: stand requested
+    WALK_STARTED = 28          # the controller started a walk or step list
+    WALK_DONE = 29             # every step landed and the robot stands
+    WALK_FAILED = 30           # the controller did not start a walk or gave it up
+    SOFT_STOP_DONE = 31        # the arms reached the safe posture: soft_stop -> stand
 
 
 # refusals a caller may retry once sim time has passed (the robot settling into a stable stand)
-RETRY_LATER = frozenset({MotionCode.NO_STATE_ESTIMATE, MotionCode.NOT_STABLE})
+RETRY_LATER = frozenset({MotionCode.NO_STATE_ESTIMATE, MotionCode.NOT_STABLE, MotionCode.WALKING})
 # events worth a warning in a log
-WARNINGS = frozenset({MotionCode.FALL_DETECTED, MotionCode.SLIP_DETECTED, MotionCode.STATE_ESTIMATE_STALE})
+WARNINGS = frozenset({MotionCode.FALL_DETECTED, MotionCode.SLIP_DETECTED, MotionCode.STATE_ESTIMATE_STALE,
+                      MotionCode.WALK_FAILED, MotionCode.INVALID_REQUEST, MotionCode.OUT_OF_REACH})
 
 
 @dataclass(frozen=True)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
-from escher_core.motion.behavior import NOT_SUPPORTED, normalize_behavior
+from escher_core.motion.behavior import NOT_SUPPORTED, STEPPING, WALKING, normalize_behavior
 from escher_core.params import FromParameters
 
 
@@ -37,7 +37,7 @@ class MotionConfig(FromParameters):
     def __post_init__(self) -> None:
         super().__post_init__()
         init = normalize_behavior(self.initial_behavior)
-        if init in NOT_SUPPORTED or init in ("fall", "multi_contact"):
+        if init in NOT_SUPPORTED or init in ("fall", "multi_contact") or init in WALKING | STEPPING:
             raise ValueError(f"parameter initial_behavior cannot be {init!r}; accepted: stand_prep, idle")
         object.__setattr__(self, "initial_behavior", init)
         if self.default_normal_force > self.max_normal_force:

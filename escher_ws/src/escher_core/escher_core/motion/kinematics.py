@@ -11,6 +11,8 @@ import numpy as np
 from escher_core.dcm import dcm, omega
 from escher_core.model import RobotModel, names
 from escher_core.motion.signals import MotionInputs
+from escher_core.motion.teleop import FRAMES
+from escher_core.rotations import yaw_of
 
 
 class MotionKinematics:
@@ -22,6 +24,11 @@ class MotionKinematics:
         missing = [n for n in names.CONTACTS if n not in self.model.contacts]
         if missing:
             raise ValueError(f"robot model lacks contacts {missing}")
+        pm = self.model.model
+        self.neck_limits = {}
+        for j in names.NECK_JOINTS:
+            idx = pm.joints[pm.getJointId(j)].idx_q
+            self.neck_limits[j] = (float(pm.lowerPositionLimit[idx]), float(pm.upperPositionLimit[idx]))
 
     @property
     def joint_names(self) -> list[str]:
@@ -40,5 +47,11 @@ class MotionKinematics:
         for hand in names.HANDS:
             hand_points[hand] = m.contact_pose[hand][0].copy()
             hand_speeds[hand] = float(np.linalg.norm(m.contact_vel[hand][:3]))
+        soles = {}
+        for side in names.SIDES:
+            p, R = m.contact_pose[names.foot(side)]
+            soles[side] = (float(p[0]), float(p[1]), float(p[2]), yaw_of(R))
         return MotionInputs(dcm=xi, support_points=feet, hand_points=hand_points,
-                            hand_speeds=hand_speeds, base_orientation=np.asarray(q[3:7], dtype=float))
+                            hand_speeds=hand_speeds, base_orientation=np.asarray(q[3:7], dtype=float),
+                            sole_poses=soles, joint_names=m.joint_names, joint_positions=np.asarray(q[7:]).copy(),
+                            frames={f: m.frame_placement(f) for f in FRAMES}, neck_limits=self.neck_limits)

@@ -99,3 +99,18 @@ class HandLoad:
         self.weight = min(1.0, self.weight + dt / self.ramp_time)
         if self.force == self.target_force and self.weight >= 1.0:
             self.phase = LOADED
+
+
+def hand_setpoints(loads: dict, manipulation, config) -> dict:
+    """{hand: signals.HandSetpoint} of the hand loads (hand -> HandLoad, the hands in contact), with
+    the manipulation machine's task weights (config: a MotionConfig)."""
+    from escher_core.motion.signals import HandSetpoint
+    hands = {}
+    for h in names.HANDS:
+        load = loads.get(h)
+        w = load.weight if load else 0.0
+        hands[h] = HandSetpoint(
+            hand=h, in_contact=load is not None, phase=load.phase if load else "free",
+            normal_force=load.force if load else 0.0, target_force=load.target_force if load else 0.0, weight=w,
+            task_weight=manipulation.hand_task_weight(w, config.hand_task_weight_free, config.hand_task_weight_contact))
+    return hands

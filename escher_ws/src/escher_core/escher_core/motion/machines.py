@@ -6,6 +6,7 @@ multi_contact state a hand in contact has its task weight raised with its loadin
 """
 from __future__ import annotations
 
+from escher_core.locomotion.walker import GAIT_PHASES, STANDING
 from escher_core.motion.behavior import TABLE_3_1
 
 
@@ -24,10 +25,14 @@ class _Machine:
 
 
 class LocomotionMachine(_Machine):
-    """Whether and how the whole-body controller balances: prep/idle/fall are joint hold."""
+    """Whether and how the whole-body controller balances: prep/idle/fall are joint hold. In walk and
+    step its phase follows the walk (standing, double support, single support left/right,
+    stopping: motion.walking); standing otherwise."""
 
     STATES = tuple(sorted({row[0] for row in TABLE_3_1.values()}))
+    PHASES = GAIT_PHASES
     name = "locomotion"
+    phase = STANDING
 
     @property
     def controller_active(self) -> bool:

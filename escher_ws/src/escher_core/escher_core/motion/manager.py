@@ -13,26 +13,30 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from escher_core.model import names
 from escher_core.model.names import HANDS
 from escher_core.motion.behavior import (DELOAD, DETECTION, HAND_CONTACT, NOT_SUPPORTED, STABLE,
-                                          STABLE_STAND, TABLE_3_1, BehaviorMachine, check_transition,
-                                          normalize_behavior)
+                                          STABLE_STAND, STEPPING, TABLE_3_1, WALKING, BehaviorMachine,
+                                          check_transition, normalize_behavior)
 from escher_core.motion.codes import MotionCode, MotionEvent, Reply
 from escher_core.motion.config import MotionConfig
 from escher_core.motion.estimate import StateEstimate
-from escher_core.motion.loading import DELOADING, RELEASED, HandLoad, contact_request_problem
+from escher_core.motion.loading import HandLoad, hand_setpoints
+from escher_core.motion.multi_contact import MultiContact
 from escher_core.motion.machines import AttentionMachine, LocomotionMachine, ManipulationMachine
 from escher_core.motion.safeguard import SlipSafeguard
-from escher_core.motion.signals import HandSetpoint, MotionInputs, MotionOutput
+from escher_core.motion.signals import MotionInputs, MotionOutput
 from escher_core.motion.support import FallDetector
+from escher_core.motion.teleop import Teleop, TeleopConfig
+from escher_core.motion.walking import WalkAnswer, WalkContext, WalkingConfig, WalkSupervisor
 
 
-class MotionManager:
-    def __init__(self, config: MotionConfig | None = None):
+class MotionManager(MultiContact):
+    def __init__(self, config: MotionConfig | None = None, walking: WalkingConfig | None = None,
+                 teleop: TeleopConfig | None = None):
         self.config = config if config is not None else MotionConfig.load()
+        self.walking = WalkSupervisor(walking if walking is not None else WalkingConfig.load())
+        self.teleop = Teleop(teleop if teleop is not None else TeleopConfig.load())
         c = self.config
         self._behavior = BehaviorMachine(c.initial_behavior)
         loc, man, att = TABLE_3_1[self._behavior.state]
@@ -52,15 +56,6 @@ class MotionManager:
     @property
     def behavior(self) -> str:
         return self._behavior.state
-
-    @property
-    def leaving_multi_contact(self) -> bool:
-        """In multi_contact with every hand deloading: stand_manipulate follows."""
-        return (self.behavior == "multi_contact" and bool(self._loads)
-                and all(l.phase in (DELOADING, RELEASED) for l in self._loads.values()))
-
-    def hand_load(self, hand: str) -> HandLoad | None:
-        return self._loads.get(names.check_hand(hand))
 
     def dcm_distance(self) -> float | None:
         """Signed distance (m, > 0 inside) of the DCM to the support polygon of feet and palms in contact."""
@@ -90,6 +85,9 @@ class MotionManager:
             self._loads.clear()
             self.safeguard.resume()      # a suspension never outlives the multi-contact it was for
         self.fall_detector.reset()
+        if behavior not in WALKING | STEPPING:
+            self.walking.abandon()
+        self.teleop.entered(behavior, man, att, self._t)
         self._note(code, reason)
 
     def request_behavior(self, name) -> Reply:
@@ -107,6 +105,11 @@ class MotionManager:
         if to in NOT_SUPPORTED:
             return Reply.refused(MotionCode.NOT_SUPPORTED, f"{to} is not supported yet: {NOT_SUPPORTED[to]}")
         chk = check_transition(frm, to)
+        twins = {frm, to} <= WALKING or {frm, to} <= STEPPING
+        if self.walking.running and chk.how != DETECTION and not twins:
+            return Reply.refused(MotionCode.WALKING, (
+                f"{frm} -> {to} refused: plan {self.walking.plan_id} is being walked ({self.walking.steps_done} "
+                f"of {self.walking.steps_planned} steps); wait until it ends"))
         if chk.how == DETECTION:
             return Reply.refused(MotionCode.DETECTION_ONLY, f"{to} is entered only by fall detection, never by request")
         if not chk.legal:
@@ -133,77 +136,30 @@ class MotionManager:
         self._auto_stand_done = True
         return Reply.ok(f"{frm} -> {to}")
 
-    def set_contact(self, hand, in_contact, normal_force=0.0) -> Reply:
-        """set_contact: signal (or release) a hand contact; refusals change nothing."""
-        problem = contact_request_problem(hand, in_contact, normal_force, self.config.default_normal_force)
-        if problem:
-            return Reply.refused(MotionCode.INVALID_REQUEST, problem)
-        if in_contact:
-            return self._load(hand, float(normal_force) or self.config.default_normal_force)
-        return self._release(hand)
+    def walk_to(self, x, y, yaw, step_length=0.0, step_duration=0.0) -> WalkAnswer:
+        """walk_to: walk to (x, y, yaw) of the stance frame (m, rad); 0 = default step length / time."""
+        return self._walk(self.walking.walk_to(self._walk_context(), x, y, yaw, step_length, step_duration))
 
-    def _load(self, hand: str, target: float) -> Reply:
-        c, b = self.config, self.behavior
-        if target > c.max_normal_force:
-            return Reply.refused(MotionCode.FORCE_LIMIT,
-                                 f"normal_force {target:.1f} N exceeds the limit of {c.max_normal_force:.1f} N")
-        if b not in ("stand_manipulate", "multi_contact"):
-            return Reply.refused(MotionCode.WRONG_BEHAVIOR, (
-                "hand contacts are signalled in stand_manipulate (entering multi_contact) or multi_contact; "
-                f"current behavior is {b}"))
-        if self.leaving_multi_contact:
-            return Reply.refused(MotionCode.LEAVING_MULTI_CONTACT,
-                                 "multi_contact is being left (hands deloading); wait for stand_manipulate")
-        load = self._loads.get(hand)
-        if load is not None:
-            if load.phase in (DELOADING, RELEASED):
-                return Reply.refused(MotionCode.HAND_DELOADING, f"{hand} is deloading; wait until it is released")
-            load.retarget(target)
-            msg = f"{hand} normal force target {target:.1f} N"
-            self._note(MotionCode.REQUESTED, msg, event=False)
-            return Reply.ok(msg)
-        code, why = self._stable(need_stand_time=False)
-        if code == MotionCode.OK:
-            code, why = self.estimate.hand_still(self._t, hand, c.slip_velocity_threshold)
-        if code != MotionCode.OK:
-            return Reply.refused(code, f"cannot load {hand}: {why}")
-        self._loads[hand] = HandLoad(hand, target, c.load_ramp_time, c.max_hand_force_rate)
-        t_load = max(c.load_ramp_time, target / c.max_hand_force_rate)
-        msg = f"loading {hand} to {target:.1f} N over {t_load:.2f} s"
-        if b == "stand_manipulate":
-            self._enter("multi_contact", MotionCode.REQUESTED, f"stand_manipulate -> multi_contact: {msg}")
-        else:
-            self._note(MotionCode.REQUESTED, msg, event=False)
-        return Reply.ok(msg)
+    def footsteps(self, items) -> WalkAnswer:
+        """footsteps: step (side, x, y, yaw[, single_support, double_support]) items of the stance frame."""
+        return self._walk(self.walking.footsteps(self._walk_context(), items))
 
-    def _release(self, hand: str) -> Reply:
-        b = self.behavior
-        load = self._loads.get(hand) if b == "multi_contact" else None
-        if load is None:
-            return Reply.refused(MotionCode.NOT_IN_CONTACT, f"{hand} is not in contact (behavior {b})")
-        if load.phase in (DELOADING, RELEASED):
-            return Reply.ok(f"{hand} is already deloading")
-        load.release()
-        msg = f"deloading {hand}"
-        if self.leaving_multi_contact:
-            msg += "; then stand_manipulate"
-        self._note(MotionCode.REQUESTED, msg, event=False)
-        return Reply.ok(msg)
+    def _walk_context(self) -> WalkContext:
+        fresh = self.estimate.fresh(self.walking.stance_t, self._t)
+        return WalkContext(self.behavior, self._t, self._stable(need_stand_time=False), fresh)
 
-    def suspend_slip_safeguard(self, suspend, by: str = "") -> Reply:
-        """Suspend (True) or resume (False) the slip safeguard. Suspension needs multi_contact and
-        ends with it."""
-        if not isinstance(suspend, (bool, np.bool_)):
-            return Reply.refused(MotionCode.INVALID_REQUEST, f"suspend must be true or false, got {suspend!r}")
-        if not suspend:
-            was = self.safeguard.suspended
-            self.safeguard.resume()
-            return Reply.ok("slip safeguard resumed" if was else "slip safeguard was active")
-        if self.behavior != "multi_contact" or self.leaving_multi_contact:
-            return Reply.refused(MotionCode.WRONG_BEHAVIOR, (
-                f"the slip safeguard is suspended only during multi_contact; behavior is {self.behavior}"))
-        self.safeguard.suspend(by)
-        return Reply.ok("slip safeguard suspended" + (f" by {by}" if by else ""))
+    def _walk(self, answer: WalkAnswer) -> WalkAnswer:
+        if answer.reply.success:
+            self._note(MotionCode.REQUESTED, answer.reply.message, event=False)
+        return answer
+
+    def hand_pose_target(self, position, quaternion, frame_id: str = "") -> Reply:
+        """motion_manager/hand_pose_target (Stand Cartesian Teleop): a palm pose, world or pelvis frame."""
+        return self.teleop.hand_target(position, quaternion, frame_id, self.manipulation.state, self._t)
+
+    def look_at(self, point, frame_id: str = "") -> Reply:
+        """motion_manager/look_at (Look): a point, world or pelvis frame."""
+        return self.teleop.look_target(point, frame_id, self.attention.state)
 
     # ------------------------------------------------------------------ the tick
     def tick(self, t: float, inputs: MotionInputs | None = None) -> MotionOutput:
@@ -224,6 +180,9 @@ class MotionManager:
         if self._behavior.entered_at is None:
             self._behavior.entered_at = t
         self.estimate.ingest(t, inputs)
+        if inputs is not None:
+            self.walking.ingest(t, inputs.sole_poses, inputs.walk_status)
+            self.teleop.ingest(inputs.joint_names, inputs.joint_positions, inputs.frames, inputs.neck_limits)
         c, est = self.config, self.estimate
         # fall detection: DCM out of the support region or the base tipping over
         armed = self.behavior != "fall" and (self.locomotion.controller_active or c.fall_detection_in_joint_hold)
@@ -235,6 +194,12 @@ class MotionManager:
             self.fall_detector.reset()
         if self.behavior == "multi_contact":
             self._tick_multi_contact(t, dt)
+        for event in (self.walking.update(t), self.teleop.update(t)):
+            if event is not None and event.code == MotionCode.SOFT_STOP_DONE and self.behavior == "soft_stop":
+                self._enter("stand", event.code, event.message)
+            elif event is not None:
+                self._note(event.code, event.message)
+        self.locomotion.phase = self.walking.phase
         if not self._auto_stand_done and t >= c.auto_stand_time:
             if self.behavior != "stand_prep":
                 self._auto_stand_done = True
@@ -242,53 +207,11 @@ class MotionManager:
                 self._events.append(MotionEvent(MotionCode.AUTO_STAND, f"auto stand at t = {t:.3f} s"))
         return self.output()
 
-    def _tick_multi_contact(self, t: float, dt: float) -> None:
-        c, est = self.config, self.estimate
-        speeds_fresh = est.fresh(est.speed_t, t)
-        for hand in list(self._loads):
-            reason = self.safeguard.update(t, hand, est.hand_speeds.get(hand) if speeds_fresh else None)
-            if reason:
-                del self._loads[hand]                  # dropped at once: the contact is not there
-                self.safeguard.forget(hand)
-                for other in self._loads.values():
-                    other.release()
-                self._note(MotionCode.SLIP_DETECTED, reason)
-                if not self._loads:
-                    self._enter("stand_manipulate", MotionCode.SLIP_DETECTED,
-                                f"multi_contact -> stand_manipulate: {reason}")
-                    return
-        if self._loads and not self.leaving_multi_contact and not (est.fresh(est.t, t) and speeds_fresh):
-            for load in self._loads.values():
-                load.release()
-            self._note(MotionCode.STATE_ESTIMATE_STALE,
-                       f"state estimate older than {c.state_timeout:.2f} s: deloading the hands")
-        for hand in list(self._loads):
-            # a hand deloaded to 0 N on the previous tick was published once with F_N = 0, w = 0;
-            # only now is its contact dropped
-            if self._loads[hand].phase == RELEASED:
-                del self._loads[hand]
-                self.safeguard.forget(hand)
-                self._events.append(MotionEvent(MotionCode.HAND_RELEASED, f"{hand} deloaded and released"))
-            else:
-                self._loads[hand].advance(dt)
-        if not self._loads:
-            self._enter("stand_manipulate", MotionCode.HAND_RELEASED, "multi_contact -> stand_manipulate: hands deloaded")
-
     # ------------------------------------------------------------------ outputs
     def output(self) -> MotionOutput:
         """The current outputs without advancing time."""
-        c = self.config
         active = self.locomotion.controller_active
-        hands = {}
-        for h in HANDS:
-            load = self._loads.get(h)
-            w = load.weight if load else 0.0
-            hands[h] = HandSetpoint(
-                hand=h, in_contact=load is not None, phase=load.phase if load else "free",
-                normal_force=load.force if load else 0.0,
-                target_force=load.target_force if load else 0.0, weight=w,
-                task_weight=self.manipulation.hand_task_weight(
-                    w if load else 0.0, c.hand_task_weight_free, c.hand_task_weight_contact))
+        hands = hand_setpoints(self._loads, self.manipulation, self.config)
         contacts = {}
         if active:
             contacts = {f: 1.0 for f in names.FEET}
@@ -297,4 +220,7 @@ class MotionManager:
         return MotionOutput(t=self._t, behavior=self.behavior, locomotion=loc, manipulation=man,
                             attention=att, controller_active=active, contacts=contacts, hands=hands,
                             slip_safeguard_suspended=self.safeguard.suspended, message=self._message.message,
-                            code=self._message.code, events=tuple(self._events))
+                            code=self._message.code, events=tuple(self._events), gait_phase=self.locomotion.phase,
+                            plan_id=self.walking.plan_id, steps_done=self.walking.steps_done,
+                            steps_planned=self.walking.steps_planned, footstep_plan=self.walking.plan,
+                            hand_poses=dict(self.teleop.hand), look=self.teleop.look, posture=self.teleop.posture)

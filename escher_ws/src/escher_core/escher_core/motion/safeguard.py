@@ -5,6 +5,10 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
+from escher_core.motion.codes import MotionCode, Reply
+
 
 class SlipSafeguard:
     """Per-hand speed monitor with a debounce time (s). Speeds in m/s."""
@@ -30,6 +34,20 @@ class SlipSafeguard:
 
     def forget(self, hand: str) -> None:
         self._above_since.pop(hand, None)
+
+    def request(self, suspend, by: str, in_multi_contact: bool, behavior: str) -> Reply:
+        """The suspend_slip_safeguard request: True suspends (only in multi_contact), False resumes."""
+        if not isinstance(suspend, (bool, np.bool_)):
+            return Reply.refused(MotionCode.INVALID_REQUEST, f"suspend must be true or false, got {suspend!r}")
+        if not suspend:
+            was = self.suspended
+            self.resume()
+            return Reply.ok("slip safeguard resumed" if was else "slip safeguard was active")
+        if not in_multi_contact:
+            return Reply.refused(MotionCode.WRONG_BEHAVIOR, (
+                f"the slip safeguard is suspended only during multi_contact; behavior is {behavior}"))
+        self.suspend(by)
+        return Reply.ok("slip safeguard suspended" + (f" by {by}" if by else ""))
 
     def update(self, t: float, hand: str, speed: float | None) -> str | None:
         """Feed one hand speed at time t; returns the trip reason, or None while the hand is still."""

@@ -16,7 +16,10 @@ class MotionInputs:
     dcm: DCM (x, y[, z]) in the world, m. support_points: foot contact points (n, 2|3) in the
     world, m. hand_points: palm contact-frame origins {hand: (x, y[, z])}, m. hand_speeds: linear
     speed of each palm frame in the world {hand: m/s}. base_orientation: pelvis quaternion x y z w.
-    Missing or non-finite values count as unknown.
+    sole_poses: {side: (x, y, z, yaw)} of the sole frames (m, rad). joint_names, joint_positions
+    (rad): the joint state. frames: {frame: (position, rotation)} of teleop.FRAMES; neck_limits:
+    {joint: (lower, upper)} rad. walk_status: the momentum controller's last
+    locomotion.runner.WalkStatus. Missing or non-finite values count as unknown.
     """
 
     dcm: object = None
@@ -24,6 +27,12 @@ class MotionInputs:
     hand_points: dict | None = None
     hand_speeds: dict | None = None
     base_orientation: object = None
+    sole_poses: dict | None = None
+    joint_names: object = None
+    joint_positions: object = None
+    frames: dict | None = None
+    neck_limits: dict | None = None
+    walk_status: object = None
 
 
 @dataclass(frozen=True)
@@ -59,6 +68,14 @@ class MotionOutput:
     message: str                          # why the last transition happened
     code: MotionCode = MotionCode.STARTED  # ... as a code (MotionState.code)
     events: tuple = field(default_factory=tuple)   # MotionEvents of this tick
+    gait_phase: str = "standing"          # the locomotion machine's phase (locomotion.walker.GAIT_PHASES)
+    plan_id: int = 0                      # the last walk or step list
+    steps_done: int = 0
+    steps_planned: int = 0
+    footstep_plan: object = None          # motion.walking.PlannedWalk: the walk the controller runs
+    hand_poses: dict = field(default_factory=dict)   # hand -> teleop.HandPoseCommand
+    look: object = None                   # teleop.LookCommand
+    posture: object = None                # teleop.PostureCommand (the last one) or None
 
     @property
     def hand_contacts(self) -> dict:

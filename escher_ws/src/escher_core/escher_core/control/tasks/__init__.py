@@ -7,7 +7,9 @@ from escher_core.control.tasks.angular_momentum import AngularMomentumTask
 from escher_core.control.tasks.base import CostTerm, QpLayout, Task, TaskContext
 from escher_core.control.tasks.contact_acceleration import ContactAccelerationTask
 from escher_core.control.tasks.dcm import DcmTask
+from escher_core.control.tasks.hand_pose import HandPoseTask
 from escher_core.control.tasks.hand_wrench import HandWrenchTask
+from escher_core.control.tasks.look import LookTask
 from escher_core.control.tasks.pelvis_orientation import PelvisOrientationTask
 from escher_core.control.tasks.posture import PostureTask
 from escher_core.control.tasks.swing_foot import SwingFootTask
@@ -19,9 +21,11 @@ TASKS: tuple[type[Task], ...] = (
     PostureTask,
     ContactAccelerationTask,
     SwingFootTask,
+    HandPoseTask,
+    LookTask,
     HandWrenchTask,
 )
 
-__all__ = ["TASKS", "AngularMomentumTask", "ContactAccelerationTask", "CostTerm", "DcmTask",
-           "HandWrenchTask", "PelvisOrientationTask", "PostureTask", "QpLayout", "SwingFootTask", "Task",
+__all__ = ["TASKS", "AngularMomentumTask", "ContactAccelerationTask", "CostTerm", "DcmTask", "HandPoseTask",
+           "HandWrenchTask", "LookTask", "PelvisOrientationTask", "PostureTask", "QpLayout", "SwingFootTask", "Task",
            "TaskContext"]

@@ -19,15 +19,18 @@ import numpy as np
 from escher_core import dcm as lip
 from escher_core.control.tasks.base import CostTerm, QpLayout, Task, TaskContext
 from escher_core.model.names import FEET
+from escher_core.trajectory import MinJerkMove
 
 
-class ComTrajectory:
+class ComTrajectory(MinJerkMove):
     """CoM reference: constant, or a minimum-jerk move from start to target over [t0, t0 + T]."""
 
     def __init__(self, position: np.ndarray, t0: float = 0.0):
-        self.start = np.array(position, dtype=float)
-        self.target = self.start.copy()
-        self.t0, self.duration = float(t0), 0.0
+        super().__init__(position, None, t0, 0.0)
+
+    @property
+    def target(self) -> np.ndarray:
+        return self.goal
 
     def move_to(self, target: np.ndarray, t0: float, duration: float, current: np.ndarray) -> None:
         if duration < 0.0 or not np.isfinite(duration):
@@ -35,21 +38,7 @@ class ComTrajectory:
         target = np.asarray(target, dtype=float)
         if target.shape != (3,) or not np.all(np.isfinite(target)):
             raise ValueError(f"CoM target must be 3 finite numbers (m, world), got {target!r}")
-        self.start = np.array(current, dtype=float)
-        self.target = target.copy()
-        self.t0, self.duration = float(t0), float(duration)
-
-    def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(position, velocity, acceleration) of the reference at time t (s)."""
-        d = self.target - self.start
-        if self.duration <= 0.0 or t >= self.t0 + self.duration:
-            return self.target.copy(), np.zeros(3), np.zeros(3)
-        s = max(0.0, (t - self.t0) / self.duration)
-        T = self.duration
-        p = 10 * s**3 - 15 * s**4 + 6 * s**5
-        dp = (30 * s**2 - 60 * s**3 + 30 * s**4) / T
-        ddp = (60 * s - 180 * s**2 + 120 * s**3) / (T * T)
-        return self.start + p * d, dp * d, ddp * d
+        MinJerkMove.__init__(self, current, target, t0, duration)
 
 
 class DcmTask(Task):
@@ -65,6 +54,8 @@ class DcmTask(Task):
         self.xi = np.zeros(3)
         self.xi_ref = np.zeros(3)
         self.r_vrp = np.zeros(3)
+        self.c_ref = np.zeros(3)
+        self.vrp_ref = np.zeros(3)
         self.ldot_des = np.zeros(3)
 
     def activate(self, ctx: TaskContext) -> None:
@@ -112,6 +103,8 @@ class DcmTask(Task):
         xi_ref_dot = cd_ref + cdd_ref / w - cd_ref * wd / (w * w)     # d/dt of eq. 3.3
         self.xi = lip.dcm(model.com, model.vcom, w)
         xi_dot_des = xi_ref_dot - k * (self.xi - self.xi_ref)
+        self.c_ref = c_ref
+        self.vrp_ref = self.xi_ref - xi_ref_dot / (w - wd / w)
         self.r_vrp = self.xi - xi_dot_des / (w - wd / w)
         self.ldot_des = model.mass * (w * w - wd) * (model.com - self.r_vrp)
         inv_m = 1.0 / model.mass

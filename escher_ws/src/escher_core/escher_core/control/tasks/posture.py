@@ -1,15 +1,22 @@
-"""Joint posture PD task (low weight): qdd_j = Kp (q_ref - q) - Kd qdot.
+"""Joint posture PD task (low weight): qdd_j = qdd_ref + Kp (q_ref - q) + Kd (qdot_ref - qdot).
 
-Joint weights: weights.posture, the legs weights.posture_legs. An arm whose hand is a loaded contact
-follows the contact, not its posture: its weight blends to the legs' weight with the contact's
-loading weight a, w = (1 - a) w_posture + a w_legs. Gains gains.posture_kp, gains.posture_kd."""
+The reference is a posture (held), or a minimum-jerk move to a new one over a duration (Freeze
+takes the current posture at once, Soft Stop moves the arms to a safe one: move_to). Joint weights:
+weights.posture, the legs weights.posture_legs. An arm whose hand is a loaded contact follows the
+contact, not its posture: its weight blends to the legs' weight with the contact's loading weight
+a, w = (1 - a) w_posture + a w_legs; a joint group released to another task (an arm to the hand
+pose task, the neck to the look task: release()) blends the same way. Gains gains.posture_kp,
+gains.posture_kd."""
 from __future__ import annotations
 
 import numpy as np
 
 from escher_core.control.tasks.base import CostTerm, QpLayout, Task, TaskContext
-from escher_core.model.names import HANDS, SIDE_OF, arm_mask, leg_mask
+from escher_core.model.names import HANDS, NECK_JOINTS, SIDE_OF, arm_mask, leg_mask
 from escher_core.model.postures import posture_vector
+from escher_core.trajectory import MinJerkMove
+
+NECK = "neck"       # the joint group the look task drives
 
 
 class PostureTask(Task):
@@ -17,9 +24,12 @@ class PostureTask(Task):
 
     def __init__(self, joint_names, q_ref: np.ndarray):
         self.joint_names = list(joint_names)
-        self.q_ref = np.asarray(q_ref, dtype=float).copy()
+        self.q_ref = np.asarray(q_ref, dtype=float).copy()     # the posture held (a move's goal), rad
+        self.move: MinJerkMove | None = None
         self._legs = leg_mask(self.joint_names)
-        self._arms = {h: arm_mask(self.joint_names, SIDE_OF[h]) for h in HANDS}
+        self._groups = {h: arm_mask(self.joint_names, SIDE_OF[h]) for h in HANDS}
+        self._groups[NECK] = np.array([n in NECK_JOINTS for n in self.joint_names])
+        self.released = {g: 0.0 for g in self._groups}           # group -> weight in [0, 1] given away
         self._cols = np.arange(6, 6 + len(self.joint_names))
         self._ones = np.ones(len(self.joint_names))
 
@@ -27,13 +37,46 @@ class PostureTask(Task):
     def for_robot(cls, model, config) -> list["PostureTask"]:
         return [cls(model.joint_names, posture_vector(config.posture, model.joint_names))]
 
+    def set_reference(self, q_ref: np.ndarray) -> None:
+        """Hold `q_ref` (rad, joint order) from now on (ends a move)."""
+        self.q_ref, self.move = np.asarray(q_ref, dtype=float).copy(), None
+
+    def move_to(self, q_goal: np.ndarray, t: float, duration: float) -> None:
+        """Minimum-jerk move of the reference from where it is at t (s) to q_goal over `duration` s."""
+        q_now = self.reference(t)[0]
+        self.move = MinJerkMove(q_now, q_goal, t, duration)
+        self.q_ref = self.move.goal.copy()
+
+    def reference(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q_ref, qdot_ref, qdd_ref) at time t (s)."""
+        if self.move is None or t >= self.move.t_end:
+            n = len(self.q_ref)
+            return self.q_ref, np.zeros(n), np.zeros(n)
+        return self.move(t)
+
+    def release(self, group: str, weight: float) -> None:
+        """Give joint group `group` (a hand's arm, or "neck") to another task by `weight` in [0, 1]."""
+        if group not in self.released:
+            raise ValueError(f"unknown posture group {group!r}; accepted: {', '.join(self.released)}")
+        self.released[group] = min(max(float(weight), 0.0), 1.0)
+
+    def hold_group(self, group: str, q_joints: np.ndarray) -> None:
+        """Take joint group `group` back (release weight 0) and hold it at its angles in q_joints
+        (rad, joint order); the other joints keep their reference."""
+        self.release(group, 0.0)
+        q = self.q_ref.copy()
+        mask = self._groups[group]
+        q[mask] = np.asarray(q_joints, dtype=float)[mask]
+        self.set_reference(q)
+
     def joint_weights(self, ctx: TaskContext) -> np.ndarray:
         w = ctx.config.weights
         jw = np.where(self._legs, w.posture_legs, w.posture)
-        for h, mask in self._arms.items():
-            c = ctx.contacts.get(h)
-            if c is not None and c.weight > 0.0:
-                jw[mask] = (1.0 - c.weight) * jw[mask] + c.weight * w.posture_legs
+        for group, mask in self._groups.items():
+            c = ctx.contacts.get(group)
+            a = max(c.weight if c is not None else 0.0, self.released[group])
+            if a > 0.0:
+                jw[mask] = (1.0 - a) * jw[mask] + a * w.posture_legs
         return jw
 
     def columns(self, layout: QpLayout) -> np.ndarray:
@@ -41,5 +84,6 @@ class PostureTask(Task):
 
     def term(self, ctx: TaskContext) -> CostTerm:
         g, model = ctx.config.gains, ctx.model
-        b = float(g.posture_kp) * (self.q_ref - model.q[7:]) - float(g.posture_kd) * model.v[6:]
+        q_r, v_r, a_r = self.reference(ctx.t)
+        b = a_r + float(g.posture_kp) * (q_r - model.q[7:]) + float(g.posture_kd) * (v_r - model.v[6:])
         return CostTerm(self._cols, self._ones, b, self.joint_weights(ctx), diagonal=True)
