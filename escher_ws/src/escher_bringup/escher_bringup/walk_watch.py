@@ -52,6 +52,8 @@ class WalkWatch:
 
     def close(self) -> None:
         self.intake.stop()
+        for sub in self.subs.values():
+            self.client.node.destroy_subscription(sub)
 
     def _take(self, topic: str, data: bytes) -> None:
         name = self._resolved.get(topic, topic)

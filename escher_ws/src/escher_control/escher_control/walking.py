@@ -89,8 +89,12 @@ class WalkBridge:
         if not ctrl.active:
             status = runner.abort(ctrl, "the controller is not balancing (joint hold)")
         else:
-            due = runner.walking or t + 1e-9 >= runner.pending.start_time
-            status = runner.tick(ctrl, t, self._forces(t) if due else None)
+            try:
+                due = runner.walking or t + 1e-9 >= runner.pending.start_time
+                status = runner.tick(ctrl, t, self._forces(t) if due else None)
+            except Exception as err:  # noqa: BLE001 -- a walk's failure must never stop the balancing
+                status = runner.abort(ctrl, f"walk tick failed: {err!r}")
+                ctrl.set_contact_weights({f: 1.0 for f in names.FEET})
         self._publish_status(status, t)
 
     def publish(self, t: float) -> None:

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from escher_bringup.commands.estimate import add_estimate_arguments, estimate_request, print_progress
 from escher_bringup.commands.launch import graph_nodes
-from escher_bringup.commands.validate import finite_positive
+from escher_bringup.commands.validate import finite_nonnegative, finite_positive
 from escher_core import paths, topics
 from escher_core.friction.plot import plot_run, record_of
 from escher_core.model import names
@@ -32,6 +32,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--mu-s", type=finite_positive("--mu-s"), default=0.5, help="box static friction (default 0.5)")
     p.add_argument("--mu-k", type=finite_positive("--mu-k"), default=0.4, help="box kinetic friction (default 0.4)")
     add_estimate_arguments(p)
+    p.add_argument("--walk-in", type=finite_nonnegative("--walk-in"), default=0.0, metavar="D",
+                   help="m: start D m further back from the box and walk to the standing spot first")
     p.add_argument("--record", metavar="PATH", help="record the run to this MCAP bag")
     p.add_argument("--plot", metavar="PNG", default=str(paths.repo_root() / "build" / "demo" / "estimate.png"),
                    help="plot of F_T, F_N and mu over time (default build/demo/estimate.png)")
@@ -49,7 +51,8 @@ def run(args: argparse.Namespace) -> int:
     from escher_bringup.graph import Graph
 
     wall0 = time.monotonic()
-    nodes = graph_nodes("box", args.record, mu_s=args.mu_s, mu_k=args.mu_k)
+    nodes = graph_nodes("box", args.record, mu_s=args.mu_s, mu_k=args.mu_k, robot_x_offset=-args.walk_in)
+    walk = None
     with Graph(nodes) as graph, GraphClient("escher_demo") as client:
         try:
             say("starting comms_manager, momentum_controller, motion_manager, friction_estimator")
@@ -57,6 +60,8 @@ def run(args: argparse.Namespace) -> int:
                 raise GraphError(f"no {topics.MOTION_STATE} within 120 s")
             if graph.dead():
                 raise GraphError(f"{graph.dead()} exited: see build/logs/")
+            if args.walk_in > 0:
+                walk = walk_in(client, graph, args.walk_in)
             for behavior in ("stand", "stand_manipulate"):
                 client.request_behavior(behavior)
                 say(f"behavior -> {behavior}")
@@ -105,10 +110,31 @@ def run(args: argparse.Namespace) -> int:
         "fell": fell, "wall_time_s": time.monotonic() - wall0, "message": response.message,
         "plot": args.plot, "bag": args.record,
     }
+    if walk is not None:
+        out["walk_in"] = walk
     if args.json:
         print(json.dumps(out))
     else:
         for key, value in out.items():
             print(f"{key:22s} {value}")
-    return 0 if response.success and not fell else 1
+    return 0 if response.success and not fell and (walk is None or walk["success"]) else 1
+
+
+def walk_in(client, graph, distance: float) -> dict:
+    """Walk `distance` m forward to the standing spot behind the box (the robot started that far
+    back), then stand: its walk report (ground truth, for this report only)."""
+    from escher_bringup.walk_session import WalkSession
+
+    session = WalkSession(client, graph)
+    try:
+        session.stand()
+        say(f"walking {distance:.2f} m to the box")
+        report = session.walk_to(distance, 0.0, 0.0, settle=1.0)
+    finally:
+        session.close()
+    say(f"walked {report['distance_m']:.3f} m in {report['duration_s']:.2f} s, pelvis "
+        f"{report['final_position_error_m'] * 1000:.1f} mm from the spot")
+    if not report["success"]:
+        raise GraphError(f"the walk to the box failed: {report}")
+    return report
 

@@ -9,8 +9,10 @@ from escher_core import topics
 
 
 def graph_nodes(scenario: str, record: str | None = None, mu_s: float | None = None,
-                mu_k: float | None = None, lockstep: bool = True) -> list[NodeSpec]:
+                mu_k: float | None = None, lockstep: bool = True, robot_x_offset: float = 0.0) -> list[NodeSpec]:
     comms = {"scenario": scenario, "lockstep": lockstep}
+    if robot_x_offset:
+        comms["robot_x_offset"] = robot_x_offset
     if mu_s is not None:
         comms["box_mu_s"] = mu_s
     if mu_k is not None:

@@ -79,8 +79,8 @@ def step_timings(steps, limits: StepLimits, params: GaitParams) -> list[StepTimi
 
 
 def smooth_ramp(x: float) -> float:
-    """0 -> 1 minimum-jerk ramp for x in [0, 1] (clipped)."""
-    return float(min_jerk(x)[0])
+    """0 -> 1 minimum-jerk ramp for x in [0, 1] (clipped, also against the polynomial's rounding)."""
+    return min(max(float(min_jerk(x)[0]), 0.0), 1.0)
 
 
 class WalkPlan:

@@ -17,7 +17,7 @@ from typing import ClassVar
 from escher_core.locomotion.footsteps import (Footstep, Pose2D, Stance, StepLimits, steps_from_stance_frame,
                                               validate_footsteps)
 from escher_core.locomotion.gait import GaitParams, step_timings
-from escher_core.locomotion.planner import plan_footsteps
+from escher_core.locomotion.planner import GOAL_TOLERANCE, plan_footsteps
 from escher_core.locomotion.runner import WalkState, WalkStatus
 from escher_core.locomotion.walker import STANDING
 from escher_core.model.names import SIDES
@@ -172,6 +172,9 @@ class WalkSupervisor:
             return WalkAnswer(Reply.refused(MotionCode.INVALID_REQUEST, (
                 f"walk_to needs finite x, y (m), yaw (rad) and step_length, step_duration >= 0 (0: defaults), "
                 f"got {x!r}, {y!r}, {yaw!r}, {step_length!r}, {step_duration!r}"))), []
+        if math.hypot(x, y) < GOAL_TOLERANCE[0] and abs(yaw) < GOAL_TOLERANCE[1]:
+            return WalkAnswer(Reply.refused(MotionCode.INVALID_REQUEST, (
+                "walk_to refused: the goal is the current stance (within 1 mm and 0.1 deg): nothing to walk"))), []
         try:
             limits = self.config.limits(step_length, step_duration)
             steps = plan_footsteps(Pose2D(float(x), float(y), float(yaw)), self.stance, limits)
@@ -185,6 +188,8 @@ class WalkSupervisor:
         limits = self.config.limits()
         try:
             items = list(items)
+            if not items:
+                raise ValueError("a footstep list needs at least one footstep")
             world = steps_from_stance_frame([i[:4] for i in items], self.stance)
             steps = []
             for i, (s, item) in enumerate(zip(world, items)):
