@@ -1,6 +1,6 @@
 """The publisher and the listener of tests/graph/test_bag_nodes.py, each run as its own process:
 
-    python -m tests.graph.bag_peers publish N RATE [DEPTH] [--sim-clock]
+    python -m tests.graph.bag_peers publish N RATE [DEPTH] [--sim-clock] [--default-transport]
     python -m tests.graph.bag_peers listen N
 
 Each prints one JSON line (no tests here).
@@ -15,16 +15,21 @@ from escher_core import messages, topics
 from escher_ros.conversions import time_from_ns
 
 
-def _publish(n: int, rate: float, depth: int = 10, sim_clock: bool = False) -> None:
+def _publish(n: int, rate: float, depth: int = 10, sim_clock: bool = False,
+             escher_transport: bool = True) -> None:
     """A latched MotionState, then n JointStates at `rate` Hz (reliable, keep-last depth, the
     comms manager's sensor QoS by default) once the recorder subscribed. sim_clock: publish
-    /clock = 1000 s + i / rate before message i and stamp the message with it (a lockstep sim)."""
+    /clock = 1000 s + i / rate before message i and stamp the message with it (a lockstep sim).
+    escher_transport: the escher nodes' DDS profile (escher_ros.transport), else Fast DDS's."""
     import rclpy
     from rclpy.duration import Duration
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from escher_interfaces.msg import MotionState
+    from escher_ros.transport import use_escher_profile
     from sensor_msgs.msg import JointState
 
+    if escher_transport:
+        use_escher_profile()   # the DDS transport of the escher nodes it stands in for
     rclpy.init()
     node = rclpy.create_node("bag_test_publisher")
     latched = node.create_publisher(MotionState, topics.MOTION_STATE, QoSProfile(
@@ -126,7 +131,7 @@ def _listen(expected: int) -> None:
 if __name__ == "__main__":
     if sys.argv[1] == "publish":
         _publish(int(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]) if len(sys.argv) > 4 else 10,
-                 "--sim-clock" in sys.argv)
+                 "--sim-clock" in sys.argv, "--default-transport" not in sys.argv)
     elif sys.argv[1] == "listen":
         _listen(int(sys.argv[2]))
     else:

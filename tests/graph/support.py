@@ -33,7 +33,8 @@ DOMAINS: dict[str, int] = {
     "multicontact": 65,
     "end_to_end": 66, "end_to_end_offline": 67, "end_to_end_large_step": 68,
     "bag_replay": 69,
-    "walking": 70, "teleop": 71, "walk_in_demo": 72,
+    "bag_durability": 70, "bag_durability_kill": 71,   # tools/bag_durability.py --domain 70
+    "walking": 72, "teleop": 73, "walk_in_demo": 74,
 }
 assert len(set(DOMAINS.values())) == len(DOMAINS), "two test subjects share a DDS domain"
 
