@@ -9,10 +9,12 @@ import sys
 
 import pytest
 
+from escher_core.locomotion.report import POSITION_TOLERANCE, YAW_TOLERANCE
 from tests.graph.support import domain, ros_env
 
 pytestmark = [pytest.mark.dds, pytest.mark.slow]
 MU_S, MU_K = 0.5, 0.4
+WINDOW = (0.45, 0.505)          # thesis 5.4.2: 0.481 for mu_s 0.5
 
 
 def escher(*args: str, domain_id: int, timeout: float = 2400) -> subprocess.CompletedProcess:
@@ -37,7 +39,7 @@ def recorded(tmp_path_factory):
 def test_estimate_lies_in_the_thesis_window_and_widens_the_cone(recorded):
     result, folder = recorded
     assert result["success"] and not result["fell"]
-    assert 0.45 <= result["mu_s_estimate"] <= 0.505          # thesis 5.4.2: 0.481 for mu_s 0.5
+    assert WINDOW[0] <= result["mu_s_estimate"] <= WINDOW[1]
     assert result["controller_mu_before"] == pytest.approx(0.2)
     assert result["controller_mu_after"] == pytest.approx(result["mu_s_estimate"], abs=1e-12)
     assert (folder / "run.png").stat().st_size > 10_000
@@ -56,4 +58,14 @@ def test_a_large_step_underestimates():
     result = demo(domain("end_to_end_large_step"), "--normal-force", "15", "--step", "2.0")   # thesis 5.4.2: 0.429 at k = 2 N
     assert result["success"] and not result["fell"]
     assert result["mu_s_estimate"] < MU_S
+    assert result["controller_mu_after"] == pytest.approx(result["mu_s_estimate"], abs=1e-12)
+
+
+def test_walking_in_from_1_m_back_then_estimating_lands_in_the_same_window():
+    result = demo(domain("walk_in_demo"), "--normal-force", "15", "--step", "0.5", "--walk-in", "1.0")
+    walk = result["walk_in"]                                 # measured on the ground truth by the command
+    assert walk["success"] and not walk["fell"] and walk["distance_m"] == pytest.approx(1.0, abs=POSITION_TOLERANCE)
+    assert walk["final_position_error_m"] <= POSITION_TOLERANCE and walk["final_yaw_error_deg"] <= YAW_TOLERANCE
+    assert result["success"] and not result["fell"]
+    assert WINDOW[0] <= result["mu_s_estimate"] <= WINDOW[1]
     assert result["controller_mu_after"] == pytest.approx(result["mu_s_estimate"], abs=1e-12)
