@@ -108,6 +108,7 @@ def test_freeze_holds_the_posture_and_keeps_balancing(graph):
     names = list(ARM_UP)
     client.move_posture({n: NOMINAL_STANCE[n] for n in names}, ARM_UP, 2.0)
     client.wait_sim(1.0)
+    go(client, "freeze_manipulate")       # from stand_manipulate, freeze is reached through freeze_manipulate
     go(client, "freeze")
     frozen = joints(watch, names)
     pelvis0 = watch.true_pose()[0]

@@ -22,6 +22,8 @@ from tests.graph.support import domain, ros_env
 
 pytestmark = [pytest.mark.dds, pytest.mark.slow]
 DOMAIN = domain("walking")
+FIGURES = ("steps", "distance_m", "duration_s", "mean_speed_mps", "final_position_error_m", "final_yaw_error_deg",
+           "arm_max_error_deg", "fell")
 
 
 @pytest.fixture(scope="module")
@@ -41,18 +43,22 @@ def walking(tmp_path_factory):
 
 
 def _within_bounds(r: dict) -> None:
+    print("walk report:", {k: r.get(k) for k in FIGURES})        # the figures, with pytest -s
     assert r["success"] and not r["fell"] and r["finished"], r
     assert r["final_position_error_m"] <= POSITION_TOLERANCE, r
     assert r["final_yaw_error_deg"] <= YAW_TOLERANCE, r
 
 
 def _behavior(session, behavior: str) -> None:
+    """Into `behavior` through stand (and stand_manipulate for a _manipulate one): Table 3.1's transitions."""
     c = session.client
-    if c.motion_state.behavior != behavior:
-        c.request_behavior("stand" if not behavior.endswith("manipulate") else "stand_manipulate")
-        c.wait_sim(0.8)
-        c.request_behavior(behavior)
-        c.wait_sim(0.3)
+    if c.motion_state.behavior == behavior:
+        return
+    base = "stand_manipulate" if behavior.endswith("manipulate") else "stand"
+    for b in dict.fromkeys(("stand", base, behavior)):
+        if c.motion_state.behavior != b:
+            c.request_behavior(b)
+            c.wait_sim(0.3 if b == behavior else 0.8)
 
 
 def test_walks_2_m_forward_at_a_quarter_metre_per_second(walking):
