@@ -303,25 +303,15 @@ momentum_controller:
     eps_abs:
       type: double
       default_value: 0.00001
-      description: "OSQP absolute tolerance"
-      validation:
-        gt<>: [0.0]
-    eps_rel:
-      type: double
-      default_value: 0.00001
-      description: "OSQP relative tolerance"
+      description: "DAQP primal feasibility tolerance (primal_tol: N m, N, rad/s^2 of a constraint row)"
       validation:
         gt<>: [0.0]
     max_iter:
       type: int
       default_value: 4000
-      description: "OSQP iteration limit per tick"
+      description: "DAQP iteration limit per tick (active-set changes)"
       validation:
         gt_eq<>: [1]
-    polish:
-      type: bool
-      default_value: false
-      description: "OSQP solution polishing"
     max_violation:
       type: double
       default_value: 0.05
