@@ -32,6 +32,7 @@ from escher_core.model.contact_frames import ContactFrames
 from escher_core.model.names import CONTACT_FRAMES
 from escher_core.rotations import quat_to_matrix
 
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED    # frame_motion's axes (the contact frames': model/contact_frames.py)
 
 
 @dataclass(frozen=True)
