@@ -103,7 +103,7 @@ class MomentumController:
         if isinstance(posture, (np.ndarray, list, tuple)):
             qr = np.asarray(posture, dtype=float)
             if qr.shape != (self.model.nj,) or not np.all(np.isfinite(qr)):
-                raise ValueError(f"posture vector must have {self.model.nj} finite entries, got {qr.shape}")
+                raise ValueError(f"posture vector must have {self.model.nj} entries, all finite, got shape {qr.shape}")
             return qr.copy()
         return posture_vector(posture, self.model.joint_names)
 
