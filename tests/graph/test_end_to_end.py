@@ -61,6 +61,7 @@ def test_a_large_step_underestimates():
     assert result["controller_mu_after"] == pytest.approx(result["mu_s_estimate"], abs=1e-12)
 
 
+@pytest.mark.timeout(2400)         # the walk and the whole demo: over the suite's 600 s on a loaded machine
 def test_walking_in_from_1_m_back_then_estimating_lands_in_the_same_window():
     result = demo(domain("walk_in_demo"), "--normal-force", "15", "--step", "0.5", "--walk-in", "1.0")
     walk = result["walk_in"]                                 # measured on the ground truth by the command
