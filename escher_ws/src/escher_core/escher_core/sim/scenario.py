@@ -160,20 +160,26 @@ def parse_scenario(data: object, name: str, source: str) -> Scenario:
         box=box, noise=noise, source=source)
 
 
-def load_scenario(name_or_path: str | Path) -> Scenario:
-    """Load config/scenario_<name>.yaml (or a path to a .yaml file) and validate it."""
+def read_named_yaml(name_or_path: str | Path, prefix: str, what: str,
+                    available: list[str]) -> tuple[str, Path, object]:
+    """(name, path, parsed YAML) of config/<prefix><name>.yaml, or of a path to a .yaml file;
+    ValueError for a missing file (naming `what` it should be, listing `available`) or a YAML error."""
     text = str(name_or_path)
     if text.endswith((".yaml", ".yml")) or "/" in text:
         path = Path(text)
-        name = path.stem.removeprefix("scenario_")
+        name = path.stem.removeprefix(prefix)
     else:
         name = text
-        path = paths.config(f"scenario_{name}.yaml")
+        path = paths.config(f"{prefix}{name}.yaml")
     if not path.is_file():
-        raise ValueError(f"unknown scenario {text!r}: no file {path}; "
-                         f"available: {available_scenarios()}")
+        raise ValueError(f"unknown {what} {text!r}: no file {path}; available: {available}")
     try:
-        data = yaml.safe_load(path.read_text())
+        return name, path, yaml.safe_load(path.read_text())
     except yaml.YAMLError as e:
         raise ValueError(f"{path}: not valid YAML: {e}") from None
+
+
+def load_scenario(name_or_path: str | Path) -> Scenario:
+    """Load config/scenario_<name>.yaml (or a path to a .yaml file) and validate it."""
+    name, path, data = read_named_yaml(name_or_path, "scenario_", "scenario", available_scenarios())
     return parse_scenario(data, name, str(path))
