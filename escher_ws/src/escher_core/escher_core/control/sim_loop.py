@@ -4,6 +4,11 @@
     loop.hold(0.3)                 # joint hold (stand-prep), then
     loop.handover()                # the controller takes over, holding the current CoM
     loop.run(2.0, on_tick=...)     # control at the physics rate (one QP per physics step)
+
+The controller reads the simulator's exact state (`world.state()`), or, given an `observer`, what
+the robot's sensors and state estimator give: an object with `sample()` (take the current physics
+step's sample) and `observe() -> (q, v, t)` (the same, then the state), such as
+escher_core.state.robot_view.RobotView.
 """
 from __future__ import annotations
 
@@ -16,11 +21,12 @@ from escher_core.control.result import ControllerResult
 
 
 class ClosedLoop:
-    def __init__(self, world, controller: MomentumController, hold_target=None):
+    def __init__(self, world, controller: MomentumController, hold_target=None, observer=None):
         if tuple(world.joint_names) != tuple(controller.model.joint_names):
             raise ValueError("world and controller model disagree on the joint order")
         self.world, self.ctrl = world, controller
         self.hold_target = hold_target
+        self.observer = observer
         self.fallbacks = 0
         self.max_violation = 0.0
 
@@ -28,14 +34,21 @@ class ClosedLoop:
         """Joint hold (the world's stand-prep PD) for `duration` s."""
         for _ in range(int(round(duration / self.world.dt))):
             self.world.step(self.world.joint_hold_efforts(self.hold_target))
+            if self.observer is not None:
+                self.observer.sample()           # the estimator sees every sample
+
+    def state(self) -> tuple[np.ndarray, np.ndarray, float]:
+        """(q, v, t) as the controller gets them: the observer's, else the simulator's."""
+        if self.observer is not None:
+            return self.observer.observe()
+        st = self.world.state()
+        return st.q, st.v, st.time
 
     def handover(self) -> None:
-        st = self.world.state()
-        self.ctrl.activate(st.q, st.v, st.time)
+        self.ctrl.activate(*self.state())
 
     def tick(self) -> ControllerResult:
-        st = self.world.state()
-        res = self.ctrl.step(st.q, st.v, st.time)
+        res = self.ctrl.step(*self.state())
         self.world.step(res.tau)
         self.fallbacks += int(res.fallback)
         if not res.fallback:

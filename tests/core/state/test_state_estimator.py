@@ -1,0 +1,118 @@
+"""BaseStateEstimator on the PyBullet robot in its joint hold (realistic sensors and model error),
+and its contact detection, start and input checks."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from escher_core.sim.hardware import hardware_world
+from escher_core.state import BaseStateEstimator, EstimatorConfig
+from escher_core.state.contact import FootContactDetector
+from escher_core.state.evaluation import base_errors
+from escher_core.state.robot_view import RobotView
+
+
+@pytest.fixture(scope="module")
+def hold_run():
+    """5 s of joint hold (the robot sways at 0.02-0.04 rad/s) with the estimator following."""
+    world, hw, _ = hardware_world("standing", "realistic", seed=7)
+    view = RobotView(hw)
+    rows, first = [], None
+    for k in range(5000):
+        world.step(world.joint_hold_efforts())
+        e = view.sample()
+        if e is None:
+            continue
+        first = world.time if first is None else first
+        dp, tilt, yaw, dv = base_errors(world, e)
+        sd = np.sqrt(np.diag(e.pose_covariance))
+        rows.append((dp, tilt, yaw, dv, np.all(np.abs(dp) <= 3 * sd[:3]), e))
+    world.close()
+    return first, rows
+
+
+def test_starts_once_the_robot_stands_on_both_feet(hold_run):
+    first, rows = hold_run
+    assert first is not None and first < 0.1
+    assert rows[-1][5].contacts == ("left_foot", "right_foot")
+
+
+def test_pose_and_velocity_follow_the_swaying_robot(hold_run):
+    _, rows = hold_run
+    dp = np.array([r[0] for r in rows])
+    dv = np.array([r[3] for r in rows])
+    assert np.linalg.norm(dp, axis=1).max() < 3e-3
+    assert max(r[1] for r in rows) < math.radians(0.2)
+    assert max(abs(r[2]) for r in rows) < math.radians(0.2)
+    assert np.sqrt((dv ** 2).sum(axis=1).mean()) < 0.005
+    assert np.mean([r[4] for r in rows]) > 0.9            # the covariance is not overconfident
+
+
+def test_covariances_are_symmetric_positive_definite(hold_run):
+    e = hold_run[1][-1][5]
+    for c in (e.pose_covariance, e.twist_covariance):
+        assert c.shape == (6, 6) and np.allclose(c, c.T) and np.all(np.linalg.eigvalsh(c) > 0)
+    assert np.isclose(np.linalg.norm(e.orientation), 1.0)
+
+
+def _sample(est, t, fz=400.0, **kw):
+    return est.step(t, [0.0, 0.0, 9.81], [0.0, 0.0, 0.0], np.zeros(est.kin.nj), {"left": fz, "right": fz}, **kw)
+
+
+def test_no_estimate_before_both_feet_carry_the_robot_or_while_falling():
+    est = BaseStateEstimator()
+    assert _sample(est, 0.001, fz=10.0) is None
+    assert est.step(0.002, [0.0, 0.0, 0.5], [0.0, 0.0, 0.0], np.zeros(est.kin.nj),
+                    {"left": 400.0, "right": 400.0}) is None
+    e = _sample(est, 0.003)
+    assert e is not None and e.contacts == ("left_foot", "right_foot")
+    # joints at zero: the soles are 1.02 m below the pelvis on level ground at height 0
+    assert e.position[2] == pytest.approx(1.02, abs=1e-6)
+
+
+def test_the_start_pose_is_the_given_one():
+    est = BaseStateEstimator(initial_xy=(1.0, -2.0), initial_yaw=0.7, ground_height=0.1)
+    e = _sample(est, 0.001)
+    assert np.allclose(e.position, [1.0, -2.0, 1.12], atol=1e-9)
+    x, y, z, w = e.orientation
+    assert math.isclose(2 * math.atan2(z, w), 0.7, abs_tol=1e-9)
+
+
+def test_a_foot_outside_the_contact_set_is_no_anchor():
+    est = BaseStateEstimator()
+    _sample(est, 0.001)
+    e = _sample(est, 0.002, contact_set={"right_foot", "right_hand"})
+    assert e.contacts == ("right_foot",)
+
+
+def test_contact_hysteresis():
+    det = FootContactDetector(on=80.0, off=40.0)
+    seq = [(50, False), (90, True), (50, True), (30, False), (60, False), (85, True)]
+    for fz, want in seq:
+        assert det({"left": fz, "right_foot": 100.0})["left_foot"] is want
+    with pytest.raises(ValueError, match="right_foot"):
+        det({"left": 100.0})
+    with pytest.raises(ValueError, match="off < on"):
+        FootContactDetector(on=40.0, off=80.0)
+
+
+def test_bad_input_is_refused_and_changes_nothing():
+    est = BaseStateEstimator()
+    _sample(est, 0.001)
+    P = est.ekf.P.copy()
+    with pytest.raises(ValueError, match="finite"):
+        est.step(0.002, [np.nan, 0, 9.81], [0, 0, 0], np.zeros(est.kin.nj), {"left": 400, "right": 400})
+    with pytest.raises(ValueError, match="expected 38"):
+        est.step(0.002, [0, 0, 9.81], [0, 0, 0], np.zeros(12), {"left": 400, "right": 400})
+    with pytest.raises(ValueError, match="not after"):
+        _sample(est, 0.001)
+    assert np.array_equal(P, est.ekf.P)
+    assert _sample(est, 0.002) is not None
+    with pytest.raises(ValueError, match="initial_xy"):
+        BaseStateEstimator(initial_xy=(0.0,))
+    with pytest.raises(ValueError, match="kinematic_position_std"):
+        EstimatorConfig(kinematic_position_std=0.0)
+    with pytest.raises(ValueError, match="contact_off_force"):
+        EstimatorConfig(contact_on_force=30.0, contact_off_force=40.0)

@@ -1,0 +1,61 @@
+"""The floating-base estimator and the controller on its estimate, offline (no ROS), against the
+simulator's truth: the figures of issue 15 for each sensor profile and seed.
+
+    .venv/bin/python tools/state_estimation_accuracy.py [--profile realistic ideal] [--seeds 7 8 9]
+                                                        [--duration 60] [--json]
+
+Per profile and seed: standing `duration` s (pelvis position drift |e(T) - e(0)|, largest
+position error, tilt and heading errors, velocity rms, the share of samples whose position error
+lies within 3 std of the reported covariance, horizontal CoM drift over the first 30 s), the 40 N
+0.1 s push (peak and final CoM excursion), and the 15 N palm normal force on the box (true min,
+max, mean). Targets: drift <= 0.01 m, tilt <= 0.5 deg, velocity rms <= 0.01 m/s, CoM drift
+< 0.01 m, push final < 0.01 m, palm normal force within 15 +- 1 N.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from dataclasses import asdict
+
+from escher_core.sim.hardware import available_profiles
+from escher_core.state.evaluation import hand_force, push, stand
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--profile", nargs="+", default=["realistic", "ideal"],
+                        help=f"sensor profiles (config/sensors_<name>.yaml): {available_profiles()}")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[7])
+    parser.add_argument("--duration", type=float, default=60.0, help="s of standing")
+    parser.add_argument("--json", action="store_true", help="one JSON object per line")
+    args = parser.parse_args(argv)
+    if not (math.isfinite(args.duration) and args.duration >= 1.0):
+        parser.error(f"--duration must be >= 1 s, got {args.duration}")
+    try:
+        for profile in args.profile:
+            for seed in args.seeds:
+                s, p, h = stand(profile, seed, args.duration), push(profile, seed), hand_force(profile, seed)
+                if args.json:
+                    print(json.dumps({"profile": profile, "seed": seed, "stand": asdict(s),
+                                      "push": asdict(p), "hand": asdict(h)}))
+                    continue
+                print(f"{profile} seed {seed}: stand {s.duration:.0f} s: position drift {s.position_drift * 1e3:.2f} mm "
+                      f"(max error {s.position_error_max * 1e3:.2f} mm, {100 * s.within_3_sigma:.0f}% within 3 std), "
+                      f"tilt max {math.degrees(s.tilt_error_max):.3f} deg, heading max "
+                      f"{math.degrees(s.yaw_error_max):.3f} deg, velocity rms {s.velocity_rms * 1e3:.2f} mm/s, "
+                      f"CoM drift (30 s) {s.com_drift_30s * 1e3:.2f} mm, fallbacks {s.fallbacks}")
+                print(f"  push 40 N 0.1 s: CoM peak {p.peak * 1e3:.1f} mm, after 3 s {p.final * 1e3:.2f} mm, "
+                      f"pelvis z {p.pelvis_height:.3f} m, fallbacks {p.fallbacks}")
+                print(f"  palm 15 N: true F_N {h.normal_min:.2f}..{h.normal_max:.2f} N (mean {h.normal_mean:.2f}), "
+                      f"fallbacks {h.fallbacks}")
+                sys.stdout.flush()
+    except ValueError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
