@@ -28,6 +28,9 @@ box:
   yaw: 0.0
   mu_s: 0.5
   mu_k: 0.4
+# what the hardware stand-in publishes: config/sensors_realistic.yaml (ideal: the simulator's
+# own readings with the noise below)
+sensors: realistic
 noise:
   seed: 7
   imu_accel_std: 0.02        # m/s^2 per axis

@@ -8,6 +8,9 @@ robot:
   hold_posture: nominal_stance
   foot_ground_mu: 1.0
 box: null
+# what the hardware stand-in publishes: config/sensors_realistic.yaml (ideal: the simulator's
+# own readings with the noise below)
+sensors: realistic
 noise:
   seed: 7
   imu_accel_std: 0.02

@@ -56,3 +56,11 @@ def test_defaults_fill_what_a_section_leaves_out():
     p = parse_profile({"encoders": {"bits": 17}}, "x", "my.yaml")
     assert p.encoders == EncoderSpec(bits=17)
     assert p.imu is None and not p.ideal
+
+
+def test_scenarios_name_their_sensor_profile():
+    from escher_core.sim.scenario import load_scenario, parse_scenario
+    assert load_scenario("box").sensors == "realistic"
+    assert parse_scenario({}, "x", "s.yaml").sensors == "ideal"
+    with pytest.raises(ValueError, match=r"s.yaml: field 'sensors' must be one of .*ideal"):
+        parse_scenario({"sensors": "perfect"}, "x", "s.yaml")

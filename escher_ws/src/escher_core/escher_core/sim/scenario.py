@@ -14,8 +14,9 @@ Layout (all SI units; see config/scenario_box.yaml for a commented example)::
       yaw: 0.0                   # rad
       mu_s: 0.5                  # palm pad / box top, static
       mu_k: 0.4                  # palm pad / box top, kinetic (0 <= mu_k <= mu_s)
+    sensors: realistic           # sensor profile, config/sensors_<name>.yaml (default ideal)
     noise:
-      seed: 1                    # numpy Generator seed
+      seed: 1                    # numpy Generator seed (also the sensor profile's and model error's)
       imu_accel_std: 0.0         # m/s^2, white noise per axis
       imu_gyro_std: 0.0          # rad/s
       imu_accel_bias: [0, 0, 0]  # m/s^2
@@ -73,6 +74,7 @@ class Scenario:
     foot_ground_mu: float = 1.0
     box: BoxSpec | None = None
     noise: NoiseSpec = field(default_factory=NoiseSpec)
+    sensors: str = "ideal"       # sensor profile name (escher_core.sim.hardware)
     source: str = "<built in>"
 
 
@@ -127,7 +129,12 @@ class _Fields:
 def parse_scenario(data: object, name: str, source: str) -> Scenario:
     """A Scenario from the parsed YAML `data`; ValueError naming `source` and the field if invalid."""
     top = _Fields(source, "", data)
-    top.check_known({"name", "robot", "box", "noise"})
+    top.check_known({"name", "robot", "box", "noise", "sensors"})
+    from escher_core.sim.hardware.profile import available_profiles  # (it imports this module)
+    sensors = data.get("sensors", "ideal")
+    if sensors not in available_profiles():
+        top.fail("sensors", f"must be one of {available_profiles()} (config/sensors_<name>.yaml), "
+                            f"got {sensors!r}")
     robot = _Fields(source, "robot", data.get("robot", {}) or {})
     robot.check_known({"base_xy", "base_yaw", "initial_posture", "hold_posture", "foot_ground_mu"})
     box = None
@@ -157,7 +164,7 @@ def parse_scenario(data: object, name: str, source: str) -> Scenario:
         initial_posture=robot.posture("initial_posture", "nominal_stance"),
         hold_posture=robot.posture("hold_posture", "nominal_stance"),
         foot_ground_mu=robot.number("foot_ground_mu", 1.0, lo=0.0, hi=10.0),
-        box=box, noise=noise, source=source)
+        box=box, noise=noise, sensors=sensors, source=source)
 
 
 def read_named_yaml(name_or_path: str | Path, prefix: str, what: str,

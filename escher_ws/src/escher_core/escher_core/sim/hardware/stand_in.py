@@ -1,6 +1,6 @@
 """The hardware stand-in: what the robot's sensors report of the simulated world, per profile.
 
-    world, hw = hardware_world("box", "realistic", seed=7)    # model error applied to the world
+    world, hw, error = hardware_world("box", "realistic", seed=7)  # model error applied to the world
     world.step(tau)
     r = hw.read()            # once per sample: joints, ankle F/T, IMU as the hardware gives them
     r.joint_position, r.joint_velocity, r.joint_effort, r.ft["left"], r.imu
@@ -84,16 +84,17 @@ class HardwareStandIn:
         return self._last
 
 
-def hardware_world(scenario, profile: str | Path | SensorProfile = "realistic", seed: int | None = None,
+def hardware_world(scenario, profile: str | Path | SensorProfile | None = None, seed: int | None = None,
                    urdf: str | Path | None = None, **world_kwargs):
     """(EscherWorld, HardwareStandIn, ModelError | None): the world simulating the robot with the
     profile's model error (a perturbed copy of `urdf`, default the nominal one) and its sensors.
-    seed None: the scenario's noise.seed. world_kwargs go to EscherWorld."""
+    profile None: the scenario's `sensors`; seed None: the scenario's noise.seed. world_kwargs go
+    to EscherWorld."""
     from escher_core.sim.scenario import Scenario, load_scenario
     from escher_core.sim.world import EscherWorld
 
-    prof = load_profile(profile)
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    prof = load_profile(sc.sensors if profile is None else profile)
     seed = int(sc.noise.seed if seed is None else seed)
     nominal = Path(urdf) if urdf is not None else paths.robot_description("escher.urdf")
     error: ModelError | None = None

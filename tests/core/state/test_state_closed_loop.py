@@ -1,0 +1,37 @@
+"""Issue 15's figures, offline: the MomentumController on the ESTIMATED base state and the
+realistic sensors (model error included), measured against the simulator's truth.
+escher_core.state.evaluation runs them; tools/state_estimation_accuracy.py prints them."""
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from escher_core.state.evaluation import hand_force, push, stand
+
+pytestmark = pytest.mark.slow
+
+
+def test_standing_60_s_estimate_and_com_hold_on_the_estimated_state():
+    r = stand("realistic", seed=7, duration=60.0)
+    assert r.position_drift <= 0.01, f"estimated pelvis position drifted {r.position_drift:.4f} m in 60 s"
+    assert r.tilt_error_max <= math.radians(0.5), f"tilt error {math.degrees(r.tilt_error_max):.3f} deg"
+    assert r.velocity_rms <= 0.01, f"velocity error rms {r.velocity_rms:.4f} m/s"
+    assert r.com_drift_30s < 0.01, f"CoM drift {r.com_drift_30s:.4f} m in 30 s"
+    assert r.within_3_sigma > 0.9, f"only {100 * r.within_3_sigma:.0f}% of position errors within 3 std"
+    assert r.fallbacks == 0
+
+
+def test_survives_the_40_N_push_on_the_estimated_state():
+    r = push("realistic", seed=7)
+    assert r.peak > 0.002, f"the push barely moved the CoM ({r.peak:.4f} m): is it applied?"
+    assert r.final < 0.01 and r.last_half_second_max < 0.01, f"CoM {r.final:.4f} m away 3 s after the push"
+    assert r.pelvis_height > 0.9
+    assert r.fallbacks == 0
+
+
+def test_tracks_15_N_on_the_box_within_1_N_on_the_estimated_state():
+    r = hand_force("realistic", seed=7)
+    assert 14.0 < r.normal_min and r.normal_max < 16.0, \
+        f"true F_N {r.normal_min:.2f}..{r.normal_max:.2f} N, want 15 +- 1"
+    assert r.fallbacks == 0
