@@ -116,3 +116,13 @@ def test_bad_input_is_refused_and_changes_nothing():
         EstimatorConfig(kinematic_position_std=0.0)
     with pytest.raises(ValueError, match="contact_off_force"):
         EstimatorConfig(contact_on_force=30.0, contact_off_force=40.0)
+
+
+def test_the_estimator_reads_no_simulator_state():
+    """The estimator's modules know the sensors' readings only: no world, no ground truth."""
+    import escher_core.state as pkg
+    from pathlib import Path
+    for name in ("config", "contact", "ekf", "estimator", "leg_kinematics"):
+        text = (Path(pkg.__file__).parent / f"{name}.py").read_text()
+        for forbidden in ("ground_truth", "sim.world", "EscherWorld", "pybullet", "world.state"):
+            assert forbidden not in text, f"escher_core/state/{name}.py mentions {forbidden}"
