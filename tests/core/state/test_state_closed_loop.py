@@ -12,6 +12,8 @@ from escher_core.state.evaluation import hand_force, push, stand
 pytestmark = pytest.mark.slow
 
 
+# 61 s of simulated control: about 3 min on an idle 2-core machine; the limit only guards a hang
+@pytest.mark.timeout(1800)
 def test_standing_60_s_estimate_and_com_hold_on_the_estimated_state():
     r = stand("realistic", seed=7, duration=60.0)
     assert r.position_drift <= 0.01, f"estimated pelvis position drifted {r.position_drift:.4f} m in 60 s"
