@@ -19,8 +19,7 @@ import math
 import sys
 from dataclasses import asdict
 
-from escher_core.sim.hardware import available_profiles
-from escher_core.state.evaluation import hand_force, push, stand
+from escher_comms.hardware import available_profiles, evaluation
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -36,18 +35,18 @@ def main(argv: list[str] | None = None) -> int:
     try:
         for profile in args.profile:
             for seed in args.seeds:
-                s = stand(profile, seed, args.duration)
+                s = evaluation.stand(profile, seed, args.duration)
                 if not args.json:
                     print(f"{profile} seed {seed}: stand {s.duration:.0f} s: position drift {s.position_drift * 1e3:.2f} mm "
                           f"(max error {s.position_error_max * 1e3:.2f} mm, {100 * s.within_3_sigma:.0f}% within 3 std), "
                           f"tilt max {math.degrees(s.tilt_error_max):.3f} deg, heading max "
                           f"{math.degrees(s.yaw_error_max):.3f} deg, velocity rms {s.velocity_rms * 1e3:.2f} mm/s, "
                           f"CoM drift (30 s) {s.com_drift_30s * 1e3:.2f} mm, fallbacks {s.fallbacks}", flush=True)
-                p = push(profile, seed)
+                p = evaluation.push(profile, seed)
                 if not args.json:
                     print(f"  push 40 N 0.1 s: CoM peak {p.peak * 1e3:.1f} mm, after 3 s {p.final * 1e3:.2f} mm, "
                           f"pelvis z {p.pelvis_height:.3f} m, fallbacks {p.fallbacks}", flush=True)
-                h = hand_force(profile, seed)
+                h = evaluation.hand_force(profile, seed)
                 if args.json:
                     print(json.dumps({"profile": profile, "seed": seed, "stand": asdict(s),
                                       "push": asdict(p), "hand": asdict(h)}), flush=True)

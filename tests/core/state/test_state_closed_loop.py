@@ -1,13 +1,13 @@
 """Issue 15's figures, offline: the MomentumController on the ESTIMATED base state and the
 realistic sensors (model error included), measured against the simulator's truth.
-escher_core.state.evaluation runs them; tools/state_estimation_accuracy.py prints them."""
+escher_core.sim.hardware.evaluation runs them; tools/state_estimation_accuracy.py prints them."""
 from __future__ import annotations
 
 import math
 
 import pytest
 
-from escher_core.state.evaluation import hand_force, push, stand
+from escher_core.sim.hardware.evaluation import hand_force, push, stand
 
 pytestmark = pytest.mark.slow
 

@@ -10,7 +10,7 @@ import pytest
 from escher_core.sim.hardware import hardware_world
 from escher_core.state import BaseStateEstimator, EstimatorConfig
 from escher_core.state.contact import FootContactDetector
-from escher_core.state.evaluation import base_errors
+from escher_core.sim.hardware.evaluation import base_errors
 from escher_core.state.robot_view import RobotView
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-GRAVITY = np.array([0.0, 0.0, -9.81])
+from escher_core.gravity import GRAVITY
 
 
 def mass_below_joint(urdf: str | Path, joint: str) -> float:

@@ -30,9 +30,10 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
+from escher_core.gravity import GRAVITY
 from escher_core.rotations import cross
 
-GRAVITY = np.array([0.0, 0.0, -9.81])  # m/s^2, world
+__all__ = ["GRAVITY", "AnkleForceTorque", "ImuReading", "PelvisImu"]
 
 
 class AnkleForceTorque:

@@ -24,7 +24,7 @@ from collections.abc import Sequence
 import numpy as np
 import pinocchio as pin
 
-from escher_core.sim.sensors import GRAVITY
+from escher_core.gravity import GRAVITY
 
 P, V, TH, BA, BG = (slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12), slice(12, 15))
 CORE = 15

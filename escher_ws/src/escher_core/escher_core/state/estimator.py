@@ -21,14 +21,14 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from escher_core.gravity import G
 from escher_core.model.names import FEET
-from escher_core.sim.sensors import GRAVITY, cross
+from escher_core.rotations import cross
 from escher_core.state.config import EstimatorConfig
 from escher_core.state.contact import FootContactDetector
 from escher_core.state.ekf import BG, P, TH, V, FlatFootEkf
 from escher_core.state.leg_kinematics import LegKinematics
 
-G = float(np.linalg.norm(GRAVITY))
 
 
 @dataclass(frozen=True)

@@ -11,12 +11,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from escher_core.sim.hardware import HardwareStandIn
 from escher_core.state.estimator import BaseEstimate, BaseStateEstimator
 
 
 class RobotView:
-    def __init__(self, hardware: HardwareStandIn, estimator: BaseStateEstimator | None = None):
+    """`hardware`: the stand-in (escher_core.sim.hardware.HardwareStandIn: read() once per sample,
+    and its world's joint names and scenario start pose)."""
+
+    def __init__(self, hardware, estimator: BaseStateEstimator | None = None):
         self.hardware = hardware
         self.estimator = estimator if estimator is not None else BaseStateEstimator(
             initial_xy=hardware.world.scenario.base_xy, initial_yaw=hardware.world.scenario.base_yaw)
