@@ -11,6 +11,7 @@ import numpy as np
 
 from escher_core import messages, topics
 from escher_core.model import names
+from escher_core.stamps import StampGroups
 
 # the role of each sensor topic in a tick (an ankle F/T sensor's role is its foot contact)
 SENSOR_ROLES: dict[str, str] = {topics.JOINT_STATES: "joints", topics.ODOMETRY: "odom",
@@ -34,10 +35,9 @@ class SensorTick:
 class TickAssembler:
     """Collects messages by stamp; `add()` returns the ticks completed by that message, in order.
 
-    A tick is complete when all five sensor topics have a message with its stamp. Messages of
-    different topics may arrive out of order (separate DDS writers, an executor working off a
-    backlog): complete ticks wait for older incomplete ones, which are given up (counted in
-    `dropped`) only once a tick more than `horizon_ns` newer has arrived.
+    A tick is complete when all five sensor topics have a message with its stamp; the grouping
+    (out-of-order arrival, an incomplete tick given up once a tick more than `horizon_ns` newer
+    has arrived, counted in `dropped`) is escher_core.stamps.StampGroups'.
 
     Topics are the resolved names in `namespace` ("" or "/r1"): what a bag stores and what a
     node's subscription reports (`topics` lists them).
@@ -46,33 +46,19 @@ class TickAssembler:
     def __init__(self, joint_names: list[str], horizon_ns: int = 500_000_000, namespace: str = ""):
         self.joint_order = messages.JointOrder(joint_names)
         self.roles = {topics.absolute(name, namespace): role for name, role in SENSOR_ROLES.items()}
-        self.horizon_ns = int(horizon_ns)
-        self.partial: dict[int, dict[str, object]] = {}
-        self.dropped = 0
-        self.last_stamp = -1
+        self.groups = StampGroups(self.roles.values(), horizon_ns)
+
+    @property
+    def dropped(self) -> int:
+        """Ticks given up incomplete."""
+        return self.groups.dropped
 
     def add(self, topic: str, msg) -> list[SensorTick]:
         role = self.roles.get(topic)
         if role is None:
             return []
-        stamp = messages.stamp_nanoseconds(msg)
-        if stamp <= self.last_stamp:
-            return []
-        self.partial.setdefault(stamp, {})[role] = msg
-        ticks = []
-        newest = max(self.partial)
-        while self.partial:
-            oldest = min(self.partial)
-            parts = self.partial[oldest]
-            if len(parts) == len(self.roles):
-                ticks.append(self.build(oldest, parts))
-            elif newest - oldest > self.horizon_ns:
-                self.dropped += 1
-            else:
-                break
-            del self.partial[oldest]
-            self.last_stamp = oldest
-        return ticks
+        return [self.build(stamp, parts) for stamp, parts in
+                self.groups.add(role, messages.stamp_nanoseconds(msg), msg)]
 
     @property
     def topics(self) -> tuple[str, ...]:
@@ -82,9 +68,7 @@ class TickAssembler:
     def skip_through(self, stamp_ns: int) -> None:
         """Ignore every message stamped at or before `stamp_ns` (some of those ticks' messages
         went elsewhere): the next tick is the first one entirely after it."""
-        for s in [s for s in self.partial if s <= stamp_ns]:
-            del self.partial[s]
-        self.last_stamp = max(self.last_stamp, int(stamp_ns))
+        self.groups.skip_through(stamp_ns)
 
     def build(self, stamp: int, parts: dict[str, object]) -> SensorTick:
         q, v, _ = messages.robot_state(parts["odom"], parts["joints"], self.joint_order)

@@ -1,0 +1,59 @@
+"""Grouping messages of one tick by stamp (escher_core.stamps): complete groups in stamp order,
+in whatever order their items arrive; incomplete ones given up after the horizon; time only forward."""
+from __future__ import annotations
+
+import pytest
+
+from escher_core.stamps import StampGroups
+
+MS = 1_000_000
+
+
+def test_a_group_completes_whatever_order_its_items_arrive_in():
+    g = StampGroups(("joints", "odom"))
+    assert g.add("odom", 3 * MS, "o3") == []
+    assert g.add("joints", 3 * MS, "j3") == [(3 * MS, {"odom": "o3", "joints": "j3"})]
+    assert g.add("joints", 4 * MS, "j4") == []
+    assert g.add("odom", 4 * MS, "o4") == [(4 * MS, {"joints": "j4", "odom": "o4"})]
+    assert g.dropped == 0
+
+
+def test_a_complete_group_waits_for_an_older_incomplete_one_until_the_horizon():
+    g = StampGroups(("joints", "odom"), horizon_ns=2 * MS)
+    g.add("joints", 1 * MS, "j1")                     # its odometry never comes
+    g.add("joints", 2 * MS, "j2")
+    assert g.add("odom", 2 * MS, "o2") == []          # waits: 1 ms is within the horizon of 2 ms
+    g.add("joints", 3 * MS, "j3")
+    done = g.add("joints", 4 * MS, "j4")              # 3 ms newer than the oldest: it is given up
+    assert [s for s, _ in done] == [2 * MS] and g.dropped == 1
+    assert g.add("odom", 1 * MS, "o1") == []          # too late: time only moves forward
+    assert g.add("odom", 3 * MS, "o3") == [(3 * MS, {"joints": "j3", "odom": "o3"})]
+
+
+def test_with_no_horizon_a_newer_item_gives_up_the_older_groups_at_once():
+    g = StampGroups(("joints", "odom"))
+    g.add("joints", 1 * MS, "j1")
+    assert g.add("joints", 2 * MS, "j2") == [] and g.dropped == 1
+    assert g.add("odom", 1 * MS, "o1") == []
+    assert g.add("odom", 2 * MS, "o2") == [(2 * MS, {"joints": "j2", "odom": "o2"})]
+
+
+def test_time_going_back_by_more_than_a_second_starts_afresh():
+    g = StampGroups(("joints", "odom"))
+    g.add("joints", 5000 * MS, "j")
+    g.add("odom", 5000 * MS, "o")
+    assert g.add("joints", 4500 * MS, "late") == []                 # within a second: ignored
+    g.add("joints", 2 * MS, "j2")                                    # a reset: from here on
+    assert g.add("odom", 2 * MS, "o2") == [(2 * MS, {"joints": "j2", "odom": "o2"})]
+
+
+def test_skip_through_and_bad_roles():
+    g = StampGroups(("a", "b"))
+    g.add("a", 5 * MS, 1)
+    g.skip_through(5 * MS)
+    assert g.add("b", 5 * MS, 2) == [] and g.dropped == 0
+    with pytest.raises(ValueError, match="unknown role 'c'; accepted: a, b"):
+        g.add("c", 6 * MS, 3)
+    assert g.partial == {}                            # the refused item changed nothing
+    with pytest.raises(ValueError, match="at least one role"):
+        StampGroups(())
