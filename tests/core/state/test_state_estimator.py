@@ -87,6 +87,15 @@ def test_a_foot_outside_the_contact_set_is_no_anchor():
     assert e.contacts == ("right_foot",)
 
 
+def test_a_contact_set_naming_no_foot_says_nothing_about_the_feet():
+    """The motion manager's set is empty in joint hold (the robot stands): both feet stay anchors."""
+    det = FootContactDetector(on=80.0, off=40.0)
+    loaded = {"left": 300.0, "right": 300.0}
+    assert det(loaded, set()) == {"left_foot": True, "right_foot": True}
+    assert det(loaded, {"right_hand"}) == {"left_foot": True, "right_foot": True}
+    assert det(loaded, {"left_foot"}) == {"left_foot": True, "right_foot": False}
+
+
 def test_contact_hysteresis():
     det = FootContactDetector(on=80.0, off=40.0)
     seq = [(50, False), (90, True), (50, True), (30, False), (60, False), (85, True)]
@@ -113,9 +122,9 @@ def test_bad_input_is_refused_and_changes_nothing():
     with pytest.raises(ValueError, match="initial_xy"):
         BaseStateEstimator(initial_xy=(0.0,))
     with pytest.raises(ValueError, match="kinematic_position_std"):
-        EstimatorConfig(kinematic_position_std=0.0)
+        EstimatorConfig.load(kinematic_position_std=0.0)
     with pytest.raises(ValueError, match="contact_off_force"):
-        EstimatorConfig(contact_on_force=30.0, contact_off_force=40.0)
+        EstimatorConfig.load(contact_on_force=30.0, contact_off_force=40.0)
 
 
 def test_the_estimator_reads_no_simulator_state():

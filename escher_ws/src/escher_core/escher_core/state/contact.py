@@ -3,7 +3,8 @@
 A foot is in contact when its sensor's z force (the foot pushing the leg up, sensor frame,
 escher_core.sim.sensors) rose above `on` N and has not since fallen below `off` N, and, when a
 contact set is given (the motion manager's), the set names it: a foot the plan lifts is not
-trusted as an anchor even while it still carries load.
+trusted as an anchor even while it still carries load. A set that names no foot says nothing about
+the feet (the motion manager's set is empty in joint hold, with the robot standing): it is ignored.
 """
 from __future__ import annotations
 
@@ -30,6 +31,8 @@ class FootContactDetector:
             if fz is None:
                 raise ValueError(f"no ankle normal force for {foot!r} (give it under {foot!r} or {side!r})")
             forces[foot] = float(fz)
+        if contact_set is not None and not any(foot in contact_set for foot in FEET):
+            contact_set = None
         out = {}
         for foot, fz in forces.items():     # all read first: a bad input changes nothing
             self.loaded[foot] = fz > (self.off if self.loaded[foot] else self.on)

@@ -46,6 +46,8 @@ class FlatFootEkf:
         self.P = np.eye(self.n)
         self.stance = {f: False for f in self.feet}
         self.last_nis = 0.0   # normalised innovation squared of the last update (consistency check)
+        self._F = np.eye(CORE)          # the core block of the transition matrix (refilled per step)
+        self._Rn: dict[tuple[int, float, float], np.ndarray] = {}   # measurement noise by (feet, std)
 
     def initialize(self, p, v, R, ba, bg, std: np.ndarray) -> None:
         """Core state and a diagonal covariance from `std` (15,): [p, v, th, b_a, b_g] per axis."""
@@ -68,7 +70,7 @@ class FlatFootEkf:
         self.p = self.p + self.v * dt + 0.5 * a * dt * dt
         self.v = self.v + a * dt
         self.R = R @ pin.exp3(w * dt)
-        F = np.eye(self.n)
+        F = self._F
         sk = pin.skew(Rf)
         F[P, V] = I3 * dt
         F[P, TH] = -0.5 * sk * dt * dt
@@ -77,9 +79,8 @@ class FlatFootEkf:
         F[V, BA] = -R * dt
         F[TH, BG] = -R * dt
         # only the blocks F touches: rows/columns of the core (the feet rows are identity)
-        Pn = F[:CORE] @ self.P
-        self.P[:CORE] = Pn
-        self.P[:, :CORE] = self.P[:, :CORE] @ F[:CORE, :CORE].T
+        self.P[:CORE] = F @ self.P[:CORE]
+        self.P[:, :CORE] = self.P[:, :CORE] @ F.T
         self.P[np.diag_indices(CORE)] += np.asarray(q_core, float) * dt
         for foot, (ip, ir) in self._idx.items():
             if self.stance[foot]:
@@ -142,14 +143,18 @@ class FlatFootEkf:
             H[r, ip] = Rt
             H[o, TH] = -Rt
             H[o, ir] = Rt
-        Rn = np.diag(np.tile(np.r_[np.full(3, std_p ** 2), np.full(3, std_r ** 2)], len(feet)))
+        key = (len(feet), std_p, std_r)
+        if key not in self._Rn:
+            self._Rn[key] = np.diag(np.tile(np.r_[np.full(3, std_p ** 2), np.full(3, std_r ** 2)], len(feet)))
         PHt = self.P @ H.T
-        S = H @ PHt + Rn
-        K = np.linalg.solve(S, PHt.T).T
+        S = H @ PHt + self._Rn[key]
+        S_inv = np.linalg.inv(0.5 * (S + S.T))
+        K = PHt @ S_inv
         dx = K @ y
-        self.last_nis = float(y @ np.linalg.solve(S, y)) / m
-        IKH = np.eye(self.n) - K @ H
-        self.P = IKH @ self.P @ IKH.T + K @ Rn @ K.T      # Joseph form: stays positive definite
+        self.last_nis = float(y @ S_inv @ y) / m
+        # P - K S K^T with the optimal gain (= (I - K H) P), symmetrised: S is positive definite
+        # and the update only removes variance, so P stays positive definite
+        self.P = self.P - K @ PHt.T
         self.P = 0.5 * (self.P + self.P.T)
         self._inject(dx)
 

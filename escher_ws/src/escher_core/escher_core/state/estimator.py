@@ -26,7 +26,7 @@ from escher_core.model.names import FEET
 from escher_core.rotations import cross
 from escher_core.state.config import EstimatorConfig
 from escher_core.state.contact import FootContactDetector
-from escher_core.state.ekf import BG, P, TH, V, FlatFootEkf
+from escher_core.state.ekf import BG, CORE, P, TH, V, FlatFootEkf
 from escher_core.state.leg_kinematics import LegKinematics
 
 
@@ -75,7 +75,7 @@ class BaseStateEstimator:
     def __init__(self, config: EstimatorConfig | None = None, kinematics: LegKinematics | None = None,
                  initial_xy: Sequence[float] = (0.0, 0.0), initial_yaw: float = 0.0,
                  ground_height: float = 0.0):
-        self.config = config if config is not None else EstimatorConfig()
+        self.config = config if config is not None else EstimatorConfig.load()
         self.kin = kinematics if kinematics is not None else LegKinematics()
         xy = np.asarray(initial_xy, dtype=float)
         if xy.shape != (2,) or not np.all(np.isfinite(xy)):
@@ -93,6 +93,16 @@ class BaseStateEstimator:
         self.started = False
         self._t: float | None = None
         self._dt = 1e-3          # s, the last sample period (the gyro noise in the twist covariance)
+        # the output Jacobians' constant blocks (estimate() fills the others)
+        R_bi, o = self.kin.imu_rotation, self.kin.imu_position
+        self._Jp = np.zeros((6, CORE))
+        self._Jp[0:3, P] = np.eye(3)
+        self._Jp[3:6, TH] = np.eye(3)
+        self._Jt = np.zeros((6, CORE))
+        self._Jt[0:3, BG] = -pin.skew(o) @ R_bi
+        self._Jt[3:6, BG] = -R_bi
+        G_ = np.vstack([-pin.skew(o) @ R_bi, -R_bi])
+        self._GGt = G_ @ G_.T
 
     # ------------------------------------------------------------------ start
     def _start(self, t: float, soles: dict) -> None:
@@ -174,21 +184,16 @@ class BaseStateEstimator:
         p_base = e.p - Ro
         v_world = e.v - cross(R_base @ w_base, Ro)
         v_base = R_base.T @ v_world
-        n = e.n
-        Jp = np.zeros((6, n))
-        Jp[0:3, P] = np.eye(3)
+        # first-order covariances: the outputs depend on the core errors only (its 15 x 15 block)
+        Jp, Jt = self._Jp, self._Jt
         Jp[0:3, TH] = pin.skew(Ro)
-        Jp[3:6, TH] = np.eye(3)
-        Jt = np.zeros((6, n))
         Jt[0:3, V] = R_base.T
         Jt[0:3, TH] = R_base.T @ pin.skew(e.v)
-        Jt[0:3, BG] = -pin.skew(o) @ R_bi
-        Jt[3:6, BG] = -R_bi
+        Pc = e.P[:CORE, :CORE]
         gyro_var = self.config.gyro_noise_density ** 2 / self._dt     # per-sample gyro noise
-        G_ = np.vstack([-pin.skew(o) @ R_bi, -R_bi])
-        twist_cov = Jt @ e.P @ Jt.T + gyro_var * (G_ @ G_.T)
+        twist_cov = Jt @ Pc @ Jt.T + gyro_var * self._GGt
         return BaseEstimate(self._t, p_base, _quat_xyzw(R_base), v_base, w_base,
-                            Jp @ e.P @ Jp.T, 0.5 * (twist_cov + twist_cov.T),
+                            Jp @ Pc @ Jp.T, 0.5 * (twist_cov + twist_cov.T),
                             tuple(f for f in FEET if e.stance[f]))
 
     @property

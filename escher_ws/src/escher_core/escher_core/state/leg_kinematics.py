@@ -2,10 +2,13 @@
 
 Forward kinematics of the nominal URDF (Pinocchio, escher_core.model.RobotModel) with the base
 at the identity: T_imu_sole = T_base_imu^-1 T_base_sole. Also the fixed IMU mounting T_base_imu.
+Only the two sole frames are placed (pinocchio.updateFramePlacement), on data of its own: the
+estimator runs this every sample.
 """
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from escher_core.model import RobotModel
 from escher_core.model.names import BASE_FRAME, CONTACT_FRAMES, FEET, IMU_FRAME
@@ -25,6 +28,10 @@ class LegKinematics:
             raise ValueError(f"frame {BASE_FRAME!r} is not the model's root frame")
         self.imu_position = p_bi        # m, IMU origin in the base frame
         self.imu_rotation = R_bi        # IMU -> base
+        if list(m.model.names)[2:] != list(m.joint_names):
+            raise ValueError("the model's joint order differs from Pinocchio's: leg kinematics needs them equal")
+        self._data = m.model.createData()
+        self._frames = {foot: m.model.getFrameId(CONTACT_FRAMES[foot]) for foot in FEET}
 
     def soles(self, joint_positions: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """foot -> (sole origin (3,) m, sole rotation (3, 3)) in the IMU frame at the joint angles
@@ -33,10 +40,11 @@ class LegKinematics:
         if qj.shape != (self.nj,) or not np.all(np.isfinite(qj)):
             raise ValueError(f"joint positions: expected {self.nj} finite angles, got shape {qj.shape}")
         self._q[7:] = qj
-        self.model.update_kinematics(self._q, self._v)
+        model, data = self.model.model, self._data
+        pin.forwardKinematics(model, data, self._q)
         Rt = self.imu_rotation.T
         out = {}
-        for foot in FEET:
-            p, R = self.model.frame_placement(CONTACT_FRAMES[foot])
-            out[foot] = (Rt @ (p - self.imu_position), Rt @ R)
+        for foot, frame in self._frames.items():
+            oMf = pin.updateFramePlacement(model, data, frame)
+            out[foot] = (Rt @ (oMf.translation - self.imu_position), Rt @ oMf.rotation)
         return out
