@@ -12,6 +12,18 @@ comms_manager:
     read_only: true
     validation:
       not_empty<>: []
+  sensors:
+    type: string
+    default_value: ""
+    description: "sensor profile, config/sensors_<name>.yaml (ideal, realistic); empty = the scenario's `sensors:`"
+    read_only: true
+  sensor_seed:
+    type: int
+    default_value: -1
+    description: "seed of the sensor noise and the model error (one stream per sensor); -1 = the scenario's noise.seed"
+    read_only: true
+    validation:
+      gt_eq<>: [-1]
   gui:
     type: bool
     default_value: false
@@ -79,7 +91,7 @@ comms_manager:
   ground_truth_rate:
     type: double
     default_value: 100.0
-    description: "Hz of the ground_truth topics (at most control_rate)"
+    description: "Hz of the ground_truth topics (true base odometry, palm wrenches, slip, CoM; at most control_rate)"
     read_only: true
     validation:
       gt<>: [0.0]

@@ -1,4 +1,6 @@
-"""The comms manager as a separate process over real DDS, robot in joint hold (issue 2, section 4)."""
+"""The comms manager as a separate process over real DDS, robot in joint hold (issue 2, section 4):
+the scenario's sensor profile (standing: realistic, issue 15), no base state but the true one under
+ground_truth/."""
 from __future__ import annotations
 
 import math
@@ -32,13 +34,14 @@ def graph():
     with NodeProcess("escher_comms.comms_manager", DOMAIN, {"scenario": "standing"}) as comms:
         with Probe(DOMAIN) as probe:
             qos = QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE)
-            got = {k: [] for k in ("clock", "joints", "lft", "rft", "imu", "odom")}
+            got = {k: [] for k in ("clock", "joints", "lft", "rft", "imu", "odom", "true_odom")}
             probe.node.create_subscription(Clock, topics.CLOCK, got["clock"].append, qos)
             probe.node.create_subscription(JointState, topics.JOINT_STATES, got["joints"].append, qos)
             probe.node.create_subscription(WrenchStamped, topics.LEFT_ANKLE_FT, got["lft"].append, qos)
             probe.node.create_subscription(WrenchStamped, topics.RIGHT_ANKLE_FT, got["rft"].append, qos)
             probe.node.create_subscription(Imu, topics.IMU, got["imu"].append, qos)
             probe.node.create_subscription(Odometry, topics.ODOMETRY, got["odom"].append, qos)
+            probe.node.create_subscription(Odometry, topics.GROUND_TRUTH_ODOMETRY, got["true_odom"].append, qos)
             # let the robot settle in joint hold, then keep 1.5 s of sim
             assert probe.spin_until(lambda: got["joints"] and t_of(got["joints"][-1]) > 1.0, 60), comms.output()
             for values in got.values():
@@ -62,12 +65,29 @@ def test_sensor_topics_arrive_with_frames_at_the_control_rate(graph):
     assert {m.header.frame_id for m in got["lft"]} == {"l_ankle_ft"}
     assert {m.header.frame_id for m in got["rft"]} == {"r_ankle_ft"}
     assert {m.header.frame_id for m in got["imu"]} == {"pelvis_imu"}
-    assert {(m.header.frame_id, m.child_frame_id) for m in got["odom"]} == {("world", "pelvis")}
     assert len(got["joints"][0].name) == 38
     assert len(got["joints"][0].position) == len(got["joints"][0].velocity) == len(got["joints"][0].effort) == 38
-    for key in ("joints", "lft", "rft", "imu", "odom"):
+    for key in ("joints", "lft", "rft", "imu"):
         stamps = np.array([t_of(m) for m in got[key]])
         assert np.median(np.diff(stamps)) == pytest.approx(0.001, abs=1e-6), key   # 1 kHz default
+
+
+def test_no_base_state_but_the_true_one_under_ground_truth(graph):
+    _, probe, got = graph
+    assert got["odom"] == [] and probe.node.count_publishers(topics.ODOMETRY) == 0
+    assert {(m.header.frame_id, m.child_frame_id) for m in got["true_odom"]} == {("world", "pelvis")}
+    stamps = np.array([t_of(m) for m in got["true_odom"]])
+    assert np.median(np.diff(stamps)) == pytest.approx(0.01, abs=1e-6)        # ground_truth_rate 100 Hz
+    assert got["true_odom"][-1].pose.pose.position.z == pytest.approx(0.984, abs=0.02)
+
+
+def test_realistic_encoders_report_whole_counts(graph):
+    """18-bit absolute encoders (config/sensors_realistic.yaml): every angle a whole number of
+    counts of 2 pi / 2^18 rad, and the noise makes consecutive samples of a still joint differ."""
+    _, _, got = graph
+    counts = np.array([m.position for m in got["joints"][-200:]]) / (2 * math.pi / 2 ** 18)
+    assert np.max(np.abs(counts - np.round(counts))) < 1e-6
+    assert np.mean(np.diff(np.round(counts), axis=0) != 0) > 0.2
 
 
 def test_ankle_forces_carry_the_robot_weight(graph):

@@ -1,6 +1,10 @@
 """comms_manager: the hardware stand-in (thesis 3.2.2), a PyBullet world over DDS.
 
-Owns time. Each tick it publishes the sensors stamped with the tick's sim time (and /clock at
+Owns time. Each tick it publishes the sensors, as the robot's hardware reports them under the
+sensor profile (escher_core/sim/hardware: `ideal` passes the simulator's readings through,
+`realistic` quantises the encoders and adds the F/T, IMU and effort errors; the profile's model
+error perturbs the simulated robot's masses while every node keeps the nominal URDF), stamped
+with the tick's sim time (and /clock at
 `clock_rate`, 100 Hz by default: a node's ROS time has 10 ms resolution, the stamps 1 ms), then
 (lockstep, the default) waits for the effort command answering that stamp before it steps the
 physics, so a run is deterministic and as fast as the machine allows (tools/bench_lockstep.py
@@ -9,9 +13,9 @@ robot is held by joint PD to the nominal stance (stand-prep) and the loop does n
 `command_timeout` s (wall time) is dropped with a warning and the robot goes back to joint hold.
 
 Names (escher_core.topics, relative; /clock absolute): published /clock, joint_states,
-left_ankle_ft/wrench, right_ankle_ft/wrench, pelvis_imu/imu, pelvis/odom,
-ground_truth/{left,right}_hand/{wrench,slip_velocity,sliding}, ground_truth/com (for tests and
-plots only). Subscribed: ~/effort_commands (sensor_msgs/JointState: name + effort).
+left_ankle_ft/wrench, right_ankle_ft/wrench, pelvis_imu/imu; for tests and plots only:
+ground_truth/pelvis/odom (the true floating base; the estimate, pelvis/odom, is the state
+estimator's), ground_truth/{left,right}_hand/{wrench,slip_velocity,sliding}, ground_truth/com. Subscribed: ~/effort_commands (sensor_msgs/JointState: name + effort).
 Services: ~/apply_wrench (escher_interfaces/ApplyWrench), ~/set_joint_hold (std_srvs/SetBool).
 Parameters: config/comms_manager.yaml.
 
@@ -43,8 +47,8 @@ from builtin_interfaces.msg import Time
 
 from escher_core import messages, topics
 from escher_core.model import names
+from escher_core.sim.hardware import hardware_world
 from escher_core.sim.scenario import Scenario, load_scenario
-from escher_core.sim.world import EscherWorld
 from escher_ros.conversions import fill_quaternion, fill_vector, fill_wrench, float_array, time_from_seconds
 from escher_ros.intake import ReadyWaiter, take
 from escher_ros.node_main import run_node
@@ -91,8 +95,10 @@ class CommsManager(Node):
             raise ValueError(f"need control_rate <= physics_rate, got control_rate={p['control_rate']} "
                              f"physics_rate={p['physics_rate']}")
         self.params = p
-        self.world = EscherWorld(scenario_with_overrides(p), gui=p["gui"], physics_rate=p["physics_rate"],
-                                 solver_iterations=int(p["solver_iterations"]) or None)
+        self.world, self.hardware, model_error = hardware_world(
+            scenario_with_overrides(p), p["sensors"] or None, None if p["sensor_seed"] < 0 else p["sensor_seed"],
+            sample_period=1.0 / p["control_rate"], gui=p["gui"], physics_rate=p["physics_rate"],
+            solver_iterations=int(p["solver_iterations"]) or None)
         self.joint_names = list(self.world.joint_names)
         self.substeps = max(1, int(round(p["physics_rate"] / p["control_rate"])))
         self.forced_hold = bool(p["joint_hold"])
@@ -106,7 +112,7 @@ class CommsManager(Node):
         self.pub_joints = self.create_publisher(JointState, topics.JOINT_STATES, SENSOR_QOS)
         self.pub_ft = {f: self.create_publisher(WrenchStamped, topics.ANKLE_FT[f], SENSOR_QOS) for f in names.FEET}
         self.pub_imu = self.create_publisher(Imu, topics.IMU, SENSOR_QOS)
-        self.pub_odom = self.create_publisher(Odometry, topics.ODOMETRY, SENSOR_QOS)
+        self.pub_gt_odom = self.create_publisher(Odometry, topics.GROUND_TRUTH_ODOMETRY, SENSOR_QOS)
         self.pub_gt_wrench = {h: self.create_publisher(WrenchStamped, topics.ground_truth_hand(h, "wrench"),
                                                        SENSOR_QOS) for h in names.HANDS}
         self.pub_gt_slip = {h: self.create_publisher(Vector3Stamped, topics.ground_truth_hand(h, "slip_velocity"),
@@ -129,8 +135,12 @@ class CommsManager(Node):
         # once per second of sim time for the rest (QoS event callbacks)
         self.service_waiter = ReadyWaiter(self, services=self.services)
         self.full_spin_every = self.ticks_per_period(1.0)
+        hw = self.hardware
+        error = ("" if model_error is None else
+                 f", model error: mass {model_error.nominal_mass:.2f} -> {model_error.perturbed_mass:.2f} kg")
         self.get_logger().info(
-            f"scenario '{p['scenario']}', physics {p['physics_rate']:.0f} Hz, control {p['control_rate']:.0f} Hz, "
+            f"scenario '{p['scenario']}', sensors '{hw.profile.name}' (seed {hw.seed}{error}), physics "
+            f"{p['physics_rate']:.0f} Hz, control {p['control_rate']:.0f} Hz, "
             f"{'lockstep' if p['lockstep'] else 'real time'}; robot in joint hold until a controller commands")
 
     def ticks_per_period(self, rate_hz: float) -> int:
@@ -189,7 +199,7 @@ class CommsManager(Node):
     def make_messages(self) -> None:
         """The published messages, built once (frame ids, joint names); each tick refills them."""
         self.msg_clock = Clock()
-        self.msg_odom = Odometry(header=Header(frame_id=names.WORLD_FRAME), child_frame_id=names.BASE_FRAME)
+        self.msg_gt_odom = Odometry(header=Header(frame_id=names.WORLD_FRAME), child_frame_id=names.BASE_FRAME)
         self.msg_ft = {f: WrenchStamped(header=Header(frame_id=names.ANKLE_FT_FRAMES[f])) for f in names.FEET}
         self.msg_imu = Imu(header=Header(frame_id=names.IMU_FRAME))
         self.msg_joints = JointState(name=self.joint_names)
@@ -202,24 +212,15 @@ class CommsManager(Node):
         if self.tick % self.clock_every == 0:
             self.msg_clock.clock = t
             publish_if_heard(self.pub_clock, self.msg_clock)
-        state = self.world.state()
-        q, v = state.q, state.v
-
-        odom = self.msg_odom
-        odom.header.stamp = t
-        fill_vector(odom.pose.pose.position, q[0:3])
-        fill_quaternion(odom.pose.pose.orientation, q[3:7])
-        fill_vector(odom.twist.twist.linear, v[0:3])
-        fill_vector(odom.twist.twist.angular, v[3:6])
-        publish_if_heard(self.pub_odom, odom)
+        r = self.hardware.read()     # what the hardware reports of this tick (the profile's sensors)
 
         for foot in names.FEET:
             msg = self.msg_ft[foot]
             msg.header.stamp = t
-            fill_wrench(msg.wrench, *self.world.ankle_wrench(names.SIDE_OF[foot]))
+            fill_wrench(msg.wrench, *r.ft[names.SIDE_OF[foot]])
             publish_if_heard(self.pub_ft[foot], msg)
 
-        reading = self.world.imu()
+        reading = r.imu
         imu = self.msg_imu
         imu.header.stamp = t
         fill_vector(imu.linear_acceleration, reading.specific_force)
@@ -231,9 +232,9 @@ class CommsManager(Node):
         # has them
         js = self.msg_joints
         js.header.stamp = t
-        js.position = float_array(q[7:])
-        js.velocity = float_array(v[6:])
-        js.effort = float_array(state.tau)
+        js.position = float_array(r.joint_position)
+        js.velocity = float_array(r.joint_velocity)
+        js.effort = float_array(r.joint_effort)
         publish_if_heard(self.pub_joints, js)
 
         # ground truth (tests and plots only) after: built while the controller computes
@@ -241,6 +242,14 @@ class CommsManager(Node):
             self.publish_ground_truth(t)
 
     def publish_ground_truth(self, t: Time) -> None:
+        state = self.world.state()
+        odom = self.msg_gt_odom
+        odom.header.stamp = t
+        fill_vector(odom.pose.pose.position, state.q[0:3])
+        fill_quaternion(odom.pose.pose.orientation, state.q[3:7])
+        fill_vector(odom.twist.twist.linear, state.v[0:3])
+        fill_vector(odom.twist.twist.angular, state.v[3:6])
+        publish_if_heard(self.pub_gt_odom, odom)
         truth = self.world.ground_truth()
         for hand in names.HANDS:
             palm = truth.palms[names.SIDE_OF[hand]]

@@ -37,6 +37,7 @@ SET_JOINT_HOLD = f"{COMMS_MANAGER}/set_joint_hold"
 # ground truth: tests, plots and a command's own report only; no node may subscribe
 GROUND_TRUTH = "ground_truth"
 GROUND_TRUTH_COM = f"{GROUND_TRUTH}/com"
+GROUND_TRUTH_ODOMETRY = f"{GROUND_TRUTH}/{ODOMETRY}"   # the simulator's true floating base
 
 
 def ground_truth_hand(hand: str, quantity: str) -> str:

@@ -85,11 +85,11 @@ class HardwareStandIn:
 
 
 def hardware_world(scenario, profile: str | Path | SensorProfile | None = None, seed: int | None = None,
-                   urdf: str | Path | None = None, **world_kwargs):
+                   urdf: str | Path | None = None, sample_period: float | None = None, **world_kwargs):
     """(EscherWorld, HardwareStandIn, ModelError | None): the world simulating the robot with the
-    profile's model error (a perturbed copy of `urdf`, default the nominal one) and its sensors.
-    profile None: the scenario's `sensors`; seed None: the scenario's noise.seed. world_kwargs go
-    to EscherWorld."""
+    profile's model error (a perturbed copy of `urdf`, default the nominal one) and its sensors,
+    read every `sample_period` s (default every physics step). profile None: the scenario's
+    `sensors`; seed None: the scenario's noise.seed. world_kwargs go to EscherWorld."""
     from escher_core.sim.scenario import Scenario, load_scenario
     from escher_core.sim.world import EscherWorld
 
@@ -101,4 +101,4 @@ def hardware_world(scenario, profile: str | Path | SensorProfile | None = None, 
     if prof.model_error is not None:
         nominal, error = perturbed_urdf(nominal, prof.model_error, seed)
     world = EscherWorld(sc, urdf=nominal, **world_kwargs)
-    return world, HardwareStandIn(world, prof, seed), error
+    return world, HardwareStandIn(world, prof, seed, sample_period), error
