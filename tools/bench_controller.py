@@ -8,8 +8,8 @@ contact fully loaded and a 15 N normal-force setpoint; the loop is closed (PyBul
 every tick is a warm-started solve of a slightly different QP, as in operation.  Only the
 controller's step() is timed (wall clock, perf_counter).  Prints median, p90, p99 and max, the
 split into model update / QP build / OSQP solve, and the real-time factor of the pure-Python
-loop (controller + physics).  With --lockstep S it also starts the comms_manager and the
-momentum_controller nodes as separate processes (DDS domain 42, localhost) and reports the
+loop (controller + physics).  With --lockstep S it also starts the comms_manager, the
+state_estimator (the base estimate the controller needs) and the momentum_controller nodes as separate processes (DDS domain 42, localhost) and reports the
 real-time factor of the lockstep loop over S s of sim time after the controller took over.
 """
 from __future__ import annotations
@@ -54,6 +54,7 @@ def bench_lockstep(sim_seconds: float, domain: int = 42) -> None:
     procs = [subprocess.Popen([sys.executable, "-m", mod, "--ros-args", *sum((["-p", p] for p in params), [])],
                               env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
              for mod, params in (("escher_comms.comms_manager", ["scenario:=standing", "use_sim_time:=true"]),
+                                 ("escher_state.state_estimator", []),
                                  ("escher_control.momentum_controller", ["settle_time:=0.5", "use_sim_time:=true"]))]
     ctx = Context()
     rclpy.init(context=ctx, domain_id=domain)
@@ -78,7 +79,7 @@ def bench_lockstep(sim_seconds: float, domain: int = 42) -> None:
         t0 = next(i for i, s in enumerate(stamps) if s[0] >= stamps[0][0] + 0.5)  # skip the takeover
         sim = stamps[-1][0] - stamps[t0][0]
         wall = stamps[-1][1] - stamps[t0][1]
-        print(f"lockstep loop (comms_manager + momentum_controller over DDS, 1 kHz physics and control): "
+        print(f"lockstep loop (comms_manager + state_estimator + momentum_controller over DDS, 1 kHz physics and control): "
               f"{sim:.2f} s sim in {wall:.2f} s wall, real-time factor {sim / wall:.3f}, "
               f"{len(stamps) - t0} ticks, fallbacks {fallbacks[0]}")
     finally:

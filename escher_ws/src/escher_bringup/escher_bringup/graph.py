@@ -23,6 +23,7 @@ NODES = {
     topics.MOMENTUM_CONTROLLER: "escher_control.momentum_controller",
     topics.MOTION_MANAGER: "escher_motion.motion_manager",
     topics.FRICTION_ESTIMATOR: "escher_friction.friction_estimator",
+    topics.STATE_ESTIMATOR: "escher_state.state_estimator",
     topics.BAG_RECORDER: "escher_bringup.bag_recorder",
 }
 

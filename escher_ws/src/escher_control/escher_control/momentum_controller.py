@@ -1,13 +1,15 @@
 """momentum_controller: ESCHER's whole-body QP (thesis 3.2.3, 3.3, 4.2-4.3) as a ROS 2 node.
 
-A thin adapter around escher_core.control.MomentumController.  One QP per /joint_states message;
-the answer is published with the joint state's stamp (the comms manager's lockstep waits for it).
+A thin adapter around escher_core.control.MomentumController.  One QP per sensor tick: the joint
+state and the base estimate (pelvis/odom, the state estimator's) of the same stamp; the answer is
+published with that stamp (the comms manager's lockstep waits for it).
 
 Names: escher_core.topics (relative; the node's own are private, ~/).
 Subscribed:
   joint_states                     sensor_msgs/JointState (joint angles, rates; by name)
-  pelvis/odom                      nav_msgs/Odometry, REP 105: pose of `pelvis` in `world`, twist in
-                                   the child frame `pelvis` (= Pinocchio's free-flyer velocity)
+  pelvis/odom                      nav_msgs/Odometry (the state estimator's), REP 105: pose of `pelvis`
+                                   in `world`, twist in the child frame `pelvis` (= Pinocchio's
+                                   free-flyer velocity)
   motion_manager/contact_set       escher_interfaces/ContactSet (transient local): contacts + weights
   motion_manager/controller_active std_msgs/Bool (transient local): false = joint hold
   motion_manager/hand_task_weights ContactSet (transient local): hand contact task weight scales
@@ -48,14 +50,17 @@ from escher_core import messages, topics
 from escher_core.control import ControllerConfig, MomentumController
 from escher_core.control.handover import Handover
 from escher_core.model import names
+from escher_core.stamps import StampGroups
 from escher_ros.conversions import fill_vector, fill_wrench
-from escher_ros.intake import IntakeThread, TakenByCaller, serialized, take, taken_by_intake
+from escher_ros.intake import IntakeThread, TakenByCaller, serialized, taken_by_intake
 from escher_ros.node_main import run_node
 
 RELIABLE = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
 LATCHED = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=2,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 NODE = topics.MOMENTUM_CONTROLLER
+# a tick whose base estimate has not come is given up once a joint state 5 ms newer has (real time)
+TICK_HORIZON_NS = 5_000_000
 
 
 def private(name: str) -> str:
@@ -73,7 +78,7 @@ class MomentumControllerNode(Node):
         self.add_on_set_parameters_callback(self.on_set_parameters)
         self.names = list(self.ctrl.model.joint_names)
         self.joint_order = messages.JointOrder(self.names)
-        self.odom: Odometry | None = None
+        self.ticks = StampGroups(("joints", "odom"), TICK_HORIZON_NS)
         self.last_t = 0.0
         self.handover = Handover(self.ctrl.config)
 
@@ -128,23 +133,18 @@ class MomentumControllerNode(Node):
     # ------------------------------------------------------------------ inputs
     def on_fast_message(self, topic: str, msg) -> None:
         if topic == self.joints_sub.topic_name:
-            self.catch_up_odom(msg.header.stamp)
-            self.on_joint_states(msg)
+            self.handover.on_joint_state(messages.stamp_seconds(msg))   # usable or not: the settle time
+            role = "joints"
         elif topic == self.odom_sub.topic_name:
-            self.on_odom(msg)
+            role = "odom"
         else:
             self.on_hand_wrench(msg)
-
-    def catch_up_odom(self, stamp) -> None:
-        """Take queued odometry up to the joint state's stamp, so one tick's state is consistent."""
-        while self.odom is None or messages.stamp_seconds(self.odom) < messages.time_seconds(stamp):
-            msg = take(self.odom_sub)
-            if msg is None:
-                return
-            self.on_odom(msg)
-
-    def on_odom(self, msg: Odometry) -> None:
-        self.odom = msg
+            return
+        for _, parts in self.ticks.add(role, messages.stamp_nanoseconds(msg), msg):
+            self.on_tick(parts["joints"], parts["odom"])
+        if role == "joints" and self.last_t == 0.0:
+            self.get_logger().info(f"waiting for {self.odom_sub.topic_name} (the state estimator)",
+                                   throttle_duration_sec=2.0)
 
     def on_contact_set(self, msg: ContactSet) -> None:
         try:
@@ -194,22 +194,19 @@ class MomentumControllerNode(Node):
         self.ctrl.set_com_target(target, self.last_t)
 
     # ------------------------------------------------------------------ one tick
-    def _state(self, js: JointState) -> tuple[np.ndarray, np.ndarray] | None:
+    def _state(self, js: JointState, odom: Odometry) -> tuple[np.ndarray, np.ndarray] | None:
         try:
-            q, v, _ = messages.robot_state(self.odom, js, self.joint_order)
+            q, v, _ = messages.robot_state(odom, js, self.joint_order)
         except ValueError as err:
             self.get_logger().warn(str(err), throttle_duration_sec=2.0)
             return None
         return q, v
 
-    def on_joint_states(self, js: JointState) -> None:
+    def on_tick(self, js: JointState, odom: Odometry) -> None:
+        """One tick: the joint state and the base estimate of one stamp."""
         t = messages.stamp_seconds(js)
         self.last_t = t
-        self.handover.on_joint_state(t)
-        if self.odom is None:
-            self.get_logger().info(f"waiting for {self.odom_sub.topic_name}", throttle_duration_sec=2.0)
-            return
-        state = self._state(js)
+        state = self._state(js, odom)
         if state is None:
             return
         try:

@@ -1,8 +1,9 @@
 """motion_manager: the thesis's Motion Manager (3.2.1, Table 3.1, 4.3.2) as a ROS 2 node.
 
-A thin adapter around escher_core.motion.MotionManager. Ticks on joint_states (at most
-`update_rate` per s of sim time), with pelvis/odom, through the Pinocchio model for the DCM,
-support polygon and palm speeds. Names: escher_core.topics (relative; its own are private, ~/).
+A thin adapter around escher_core.motion.MotionManager. Ticks at most `update_rate` times per s
+of sim time on a joint state and the base estimate of the same stamp (pelvis/odom, the state
+estimator's), through the Pinocchio model for the DCM, support polygon and palm speeds; while no
+estimate has come for `state_timeout` s it ticks on the joint states alone, without a state. Names: escher_core.topics (relative; its own are private, ~/).
 
 Services:  ~/set_behavior (escher_interfaces/SetBehavior), ~/set_contact (SetContact),
            ~/suspend_slip_safeguard (std_srvs/SetBool: true suspends, false resumes); every
@@ -34,12 +35,14 @@ from std_srvs.srv import SetBool
 from escher_core import messages, topics
 from escher_core.model import names
 from escher_core.motion import WARNINGS, MotionConfig, MotionManager, Reply
+from escher_core.stamps import StampGroups
 from escher_ros.conversions import fill_vector, time_from_seconds
 from escher_ros.intake import IntakeThread, TakenByCaller, serialized, taken_by_intake
 from escher_ros.node_main import run_node
 from escher_ros.parameters import NodeParameters
 
 NODE = topics.MOTION_MANAGER
+TICK_HORIZON_NS = 20_000_000   # a joint state whose estimate has not come 20 ms of newer data later is given up
 SENSOR_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
 
 
@@ -84,7 +87,9 @@ class MotionManagerNode(Node):
         self.create_service(SetContact, private(topics.SET_CONTACT), serialized(self.lock, self.on_set_contact))
         self.create_service(SetBool, private(topics.SUSPEND_SLIP_SAFEGUARD), serialized(self.lock, self.on_suspend))
         self.odom: Odometry | None = None
-        self.odom_data: bytes | None = None   # newer odometry, serialized, not yet needed by a tick
+        self.odom_stamp_ns: int | None = None    # newest odometry taken (serialized until a tick needs it)
+        # a joint state and the estimate of its stamp (the estimate comes after: it is made from it)
+        self.ticks = StampGroups(("joints", "odom"), TICK_HORIZON_NS)
         self.last_tick: float | None = None
         self._last = {}
         self.publish(force=True)
@@ -108,17 +113,21 @@ class MotionManagerNode(Node):
 
     # ------------------------------------------------------------------ inputs
     def on_sensor(self, topic: str, data: bytes) -> None:
-        """Serialized sensor messages (1 kHz): only the joint states of a due tick (update_rate)
-        and the odometry it uses are deserialized."""
-        if topic != self.joints_sub.topic_name:
-            self.odom_data = data
-            return
-        if not self.due(messages.cdr_header_stamp_nanoseconds(data) * 1e-9):
-            return
-        if self.odom_data is not None:
-            self.on_odom(deserialize_message(self.odom_data, Odometry))
-            self.odom_data = None
-        self.on_joint_states(deserialize_message(data, JointState))
+        """Serialized sensor messages (1 kHz): only the joint state and odometry of a due tick
+        (update_rate) are deserialized."""
+        stamp_ns = messages.cdr_header_stamp_nanoseconds(data)
+        joints = topic == self.joints_sub.topic_name
+        if not joints:
+            self.odom_stamp_ns = stamp_ns
+        for t_ns, parts in self.ticks.add("joints" if joints else "odom", stamp_ns, data):
+            if self.last_tick is not None and 0.0 < self.last_tick - t_ns * 1e-9 <= self.config.state_timeout:
+                continue     # its joint state already ticked without an estimate
+            if self.due(t_ns * 1e-9):
+                self.on_odom(deserialize_message(parts["odom"], Odometry))
+                self.on_joint_states(deserialize_message(parts["joints"], JointState))
+        stale = self.odom_stamp_ns is None or stamp_ns - self.odom_stamp_ns > self.config.state_timeout * 1e9
+        if joints and stale and self.due(stamp_ns * 1e-9):     # no estimate: the machines tick without one
+            self.on_joint_states(deserialize_message(data, JointState))
 
     def due(self, t: float) -> bool:
         """Whether a tick at sim time t (s) is due: update_period after the last one (or time went back)."""

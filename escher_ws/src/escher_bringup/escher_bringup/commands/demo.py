@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 
 from escher_bringup.commands.estimate import add_estimate_arguments, estimate_request, print_progress
-from escher_bringup.commands.launch import graph_nodes
+from escher_bringup.commands.launch import add_sensor_arguments, graph_nodes
 from escher_bringup.commands.validate import finite_positive
 from escher_core import paths, topics
 from escher_core.friction.plot import plot_run, record_of
@@ -32,6 +32,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--mu-s", type=finite_positive("--mu-s"), default=0.5, help="box static friction (default 0.5)")
     p.add_argument("--mu-k", type=finite_positive("--mu-k"), default=0.4, help="box kinetic friction (default 0.4)")
     add_estimate_arguments(p)
+    add_sensor_arguments(p)
     p.add_argument("--record", metavar="PATH", help="record the run to this MCAP bag")
     p.add_argument("--plot", metavar="PNG", default=str(paths.repo_root() / "build" / "demo" / "estimate.png"),
                    help="plot of F_T, F_N and mu over time (default build/demo/estimate.png)")
@@ -49,10 +50,10 @@ def run(args: argparse.Namespace) -> int:
     from escher_bringup.graph import Graph
 
     wall0 = time.monotonic()
-    nodes = graph_nodes("box", args.record, mu_s=args.mu_s, mu_k=args.mu_k)
+    nodes = graph_nodes("box", args.record, mu_s=args.mu_s, mu_k=args.mu_k, sensors=args.sensors, seed=args.seed)
     with Graph(nodes) as graph, GraphClient("escher_demo") as client:
         try:
-            say("starting comms_manager, momentum_controller, motion_manager, friction_estimator")
+            say(f"starting {', '.join(spec.name for spec in nodes)}")
             if not client.spin_until(lambda: client.motion_state is not None or graph.dead(), 120):
                 raise GraphError(f"no {topics.MOTION_STATE} within 120 s")
             if graph.dead():

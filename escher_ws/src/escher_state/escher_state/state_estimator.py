@@ -1,0 +1,129 @@
+"""state_estimator: the robot's floating base from its own sensors (issue 15), as a ROS 2 node.
+
+A thin adapter around escher_core.state.BaseStateEstimator: a kinematic-inertial EKF (IMU
+propagation, leg-kinematics updates of the feet in contact; Bloesch et al. 2012 with the flat
+feet of Rotella et al. 2014). Each sensor sample (the messages of one stamp) gives one estimate,
+published with that stamp: in lockstep the controller answers a tick once it has it.
+
+Names: escher_core.topics (relative). It reads what the robot's hardware publishes and the motion
+manager's plan, nothing of the simulator.
+Subscribed:
+  joint_states                    sensor_msgs/JointState (the encoders' angles, by name)
+  left_ankle_ft/wrench, right_ankle_ft/wrench   geometry_msgs/WrenchStamped (contact detection)
+  pelvis_imu/imu                  sensor_msgs/Imu (specific force and rate; its own orientation unused)
+  motion_manager/contact_set      escher_interfaces/ContactSet (transient local): a foot the plan
+                                  leaves out is no anchor (a set naming no foot is ignored)
+Published:
+  pelvis/odom                     nav_msgs/Odometry, REP 105: pose of `pelvis` in `world` with the
+                                  6x6 covariance (position, rotation about the world axes), twist
+                                  in `pelvis` with its covariance; none before the start (the robot
+                                  standing still on both flat feet)
+Parameters: config/state_estimator.yaml (the start pose, the filter's noise model, contact forces).
+"""
+from __future__ import annotations
+
+import functools
+import sys
+import threading
+
+import numpy as np
+from escher_interfaces.msg import ContactSet
+from geometry_msgs.msg import WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import Imu, JointState
+from std_msgs.msg import Header
+
+from escher_core import messages, topics
+from escher_core.model import names
+from escher_core.stamps import StampGroups
+from escher_core.state import BaseEstimate, BaseStateEstimator, EstimatorConfig
+from escher_ros.conversions import fill_quaternion, fill_vector, time_from_ns
+from escher_ros.intake import IntakeThread, TakenByCaller, serialized, taken_by_intake
+from escher_ros.node_main import run_node
+from escher_ros.parameters import NodeParameters
+
+NODE = topics.STATE_ESTIMATOR
+# deep: while the robot is in joint hold the comms manager runs ahead, and every sample counts
+SENSOR_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=1000)
+ODOM_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=100)
+LATCHED = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=1,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# the role of each sensor topic in a sample (an ankle's role is its foot contact)
+INPUTS = {topics.JOINT_STATES: ("joints", JointState), topics.IMU: ("imu", Imu),
+          **{topic: (foot, WrenchStamped) for foot, topic in topics.ANKLE_FT.items()}}
+HORIZON_NS = 20_000_000   # a sample with a missing message is given up 20 ms of newer data later
+
+
+class StateEstimatorNode(Node):
+    def __init__(self) -> None:
+        super().__init__(NODE)
+        p = NodeParameters(self).values
+        self.estimator = BaseStateEstimator(EstimatorConfig.from_parameters(p), initial_xy=p["initial_xy"],
+                                            initial_yaw=p["initial_yaw"], ground_height=p["ground_height"])
+        self.joint_order = messages.JointOrder(self.estimator.kin.model.joint_names)
+        self.contact_set: frozenset[str] | None = None
+        self.lock = threading.Lock()
+        direct = TakenByCaller()
+        subs = [self.create_subscription(msg_type, topic, taken_by_intake, SENSOR_QOS, callback_group=direct)
+                for topic, (_, msg_type) in INPUTS.items()]
+        self.roles = {sub.topic_name: INPUTS[topic][0] for sub, topic in zip(subs, INPUTS)}
+        self.samples = StampGroups(self.roles.values(), HORIZON_NS)
+        self.pub_odom = self.create_publisher(Odometry, topics.ODOMETRY, ODOM_QOS)
+        self.msg = Odometry(header=Header(frame_id=names.WORLD_FRAME), child_frame_id=names.BASE_FRAME)
+        self.create_subscription(ContactSet, topics.CONTACT_SET, serialized(self.lock, self.on_contact_set), LATCHED)
+        self.intake = IntakeThread(self, subs, functools.partial(serialized, self.lock)(self.on_message),
+                                   name="state estimator tick", consequence="no more base estimates")
+        self.intake.start()
+        self.get_logger().info(f"state estimator ready: the base estimate starts once the robot stands still "
+                               f"on both feet, at x, y = {list(p['initial_xy'])} m, yaw {p['initial_yaw']} rad")
+
+    def destroy_node(self) -> None:
+        self.intake.stop()
+        super().destroy_node()
+
+    def on_contact_set(self, msg: ContactSet) -> None:
+        self.contact_set = frozenset(msg.names)
+
+    def on_message(self, topic: str, msg) -> None:
+        for stamp_ns, parts in self.samples.add(self.roles[topic], messages.stamp_nanoseconds(msg), msg):
+            self.on_sample(stamp_ns, parts)
+
+    def on_sample(self, stamp_ns: int, parts: dict) -> None:
+        """One estimate from the messages of one stamp; a malformed sample is skipped with a warning."""
+        was_started = self.estimator.started
+        try:
+            q, _, _ = self.joint_order.arrays(parts["joints"])
+            f, w, _ = messages.imu(parts["imu"])
+            normal = {foot: parts[foot].wrench.force.z for foot in names.FEET}
+            estimate = self.estimator.step(stamp_ns * 1e-9, f, w, q, normal, self.contact_set)
+        except ValueError as err:
+            self.get_logger().warn(f"sensor sample skipped: {err}", throttle_duration_sec=1.0)
+            return
+        if estimate is None:
+            self.get_logger().info("waiting for the robot to stand still on both feet",
+                                   throttle_duration_sec=2.0)
+            return
+        if not was_started:
+            self.get_logger().info(f"base estimate started at t = {stamp_ns * 1e-9:.3f} s")
+        self.publish(stamp_ns, estimate)
+
+    def publish(self, stamp_ns: int, e: BaseEstimate) -> None:
+        m = self.msg
+        m.header.stamp = time_from_ns(stamp_ns)
+        fill_vector(m.pose.pose.position, e.position)
+        fill_quaternion(m.pose.pose.orientation, e.orientation)
+        m.pose.covariance = np.ascontiguousarray(e.pose_covariance, dtype=float).reshape(36)
+        fill_vector(m.twist.twist.linear, e.linear_velocity)
+        fill_vector(m.twist.twist.angular, e.angular_velocity)
+        m.twist.covariance = np.ascontiguousarray(e.twist_covariance, dtype=float).reshape(36)
+        self.pub_odom.publish(m)
+
+
+def main(argv: list[str] | None = None) -> int:
+    return run_node(NODE, StateEstimatorNode, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
