@@ -55,6 +55,18 @@ friction_estimator:
     read_only: true
     validation:
       bounds<>: [-1.0, 1.0]
+  orientation_source:
+    type: string
+    default_value: estimate
+    description: "whose orientation turns the IMU's specific force into the world in eq. 5.3: estimate = the base estimate (pelvis/odom) with the IMU mounting, imu = the IMU's own filter (the thesis's; its yaw drifts, its tilt is off on a swaying robot)"
+    read_only: true
+    validation:
+      one_of<>: [[estimate, imu]]
+  force_tare:
+    type: bool
+    default_value: true
+    description: "tare the eq. 5.3 hand force in the calibration second against its setpoint [0, 0, F_N,d]: removes the ankle F/T offsets and the model's mass error (escher_core/friction/tare.py)"
+    read_only: true
   progress_rate:
     type: double
     default_value: 50.0

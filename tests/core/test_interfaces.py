@@ -8,20 +8,29 @@ import pytest
 
 from escher_core import paths
 from escher_core.friction.lifecycle import RunCode
+from escher_core.friction.observer import ORIENTATIONS
 from escher_core.motion.codes import MotionCode
 
 INTERFACES = paths.repo_root() / "escher_ws" / "src" / "escher_interfaces"
 STATE_CONSTANTS = {"RUNNING", "SUCCEEDED", "ABORTED"}     # FrictionEstimate.state, not a code
+ORIENTATION_CONSTANTS = {f"ORIENTATION_{name.upper()}": code for name, code in ORIENTATIONS.items()}
 
 
 def constants(path) -> dict[str, int]:
     return {m.group(1): int(m.group(2)) for m in re.finditer(r"^uint8 ([A-Z_]+)=(\d+)", path.read_text(), re.M)}
 
 
-@pytest.mark.parametrize("msg,enum,skip", [("MotionState", MotionCode, set()), ("FrictionEstimate", RunCode, STATE_CONSTANTS)])
+@pytest.mark.parametrize("msg,enum,skip", [("MotionState", MotionCode, set()),
+                                             ("FrictionEstimate", RunCode, STATE_CONSTANTS | set(ORIENTATION_CONSTANTS))])
 def test_the_message_constants_are_the_core_codes(msg, enum, skip):
     found = {k: v for k, v in constants(INTERFACES / "msg" / f"{msg}.msg").items() if k not in skip}
     assert found == {c.name: c.value for c in enum}
+
+
+def test_the_orientation_sources_of_the_message_are_the_observers():
+    found = constants(INTERFACES / "msg" / "FrictionEstimate.msg")
+    assert {k: v for k, v in found.items() if k.startswith("ORIENTATION_")} == ORIENTATION_CONSTANTS
+    assert ORIENTATIONS["imu"] == 0      # the zero of a bag recorded before the field: the IMU's own
 
 
 @pytest.mark.parametrize("srv", ["SetBehavior", "SetContact", "EstimateFriction"])

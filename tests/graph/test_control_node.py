@@ -37,6 +37,7 @@ def _double_param(name, value):
 
 def test_node_takes_over_stands_rejects_push_and_applies_friction_parameter():
     with NodeProcess("escher_comms.comms_manager", DOMAIN, {"scenario": "standing", "use_sim_time": True}) as comms, \
+         NodeProcess("escher_state.state_estimator", DOMAIN), \
          NodeProcess("escher_control.momentum_controller", DOMAIN,
                      {"settle_time": SETTLE, "use_sim_time": True}) as ctrl, \
          Probe(DOMAIN) as probe:
@@ -117,6 +118,7 @@ def test_node_follows_the_motion_managers_contact_set():
         pub.publish(ContactSet(names=[], weights=[]))       # joint hold, before the nodes start
         with NodeProcess("escher_comms.comms_manager", domain("control_node_no_motion_manager"),
                          {"scenario": "standing", "use_sim_time": True}) as comms, \
+             NodeProcess("escher_state.state_estimator", domain("control_node_no_motion_manager")), \
              NodeProcess("escher_control.momentum_controller", domain("control_node_no_motion_manager"),
                          {"settle_time": SETTLE, "settle_wall_time": 4.0, "use_sim_time": True}) as ctrl:
             started = time.monotonic()

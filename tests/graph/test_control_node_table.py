@@ -16,6 +16,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Bool
 
 from escher_core import topics
+from escher_bringup.commands.launch import start_pose
 from tests.graph.support import NodeProcess, Probe, domain
 from tests.table_scene import COM_RISE, COM_SHIFT_X, TABLE_HAND_MAX_FORCE
 
@@ -33,6 +34,7 @@ def test_com_moves_0_3_m_forward_on_the_table_over_dds():
     comms_params = {"scenario": "table", "ground_truth_rate": 100.0}
     ctrl_params = {"posture": "hand_on_table", "limits.hand_max_force": TABLE_HAND_MAX_FORCE}
     with NodeProcess("escher_comms.comms_manager", DOMAIN, comms_params) as comms, \
+         NodeProcess("escher_state.state_estimator", DOMAIN, start_pose("table")), \
          NodeProcess("escher_control.momentum_controller", DOMAIN, ctrl_params) as ctrl, \
          Probe(DOMAIN) as probe:
         qos = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)

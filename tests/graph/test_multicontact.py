@@ -18,8 +18,8 @@ DOMAIN = domain("multicontact")
 
 @pytest.fixture(scope="module")
 def graph(tmp_path_factory):
-    nodes = [NodeSpec(topics.COMMS_MANAGER, {"scenario": "box"}), NodeSpec(topics.MOMENTUM_CONTROLLER),
-             NodeSpec(topics.MOTION_MANAGER)]
+    nodes = [NodeSpec(topics.COMMS_MANAGER, {"scenario": "box"}), NodeSpec(topics.STATE_ESTIMATOR),
+             NodeSpec(topics.MOMENTUM_CONTROLLER), NodeSpec(topics.MOTION_MANAGER)]
     with Graph(nodes, log_dir=tmp_path_factory.mktemp("logs"), env=ros_env(DOMAIN)) as g, \
             GraphClient("test_multicontact", domain_id=DOMAIN) as client:
         com, palm = [], []

@@ -37,6 +37,7 @@ from escher_core import messages, topics
 from escher_core.friction.cog_acceleration import MEASURED_IMU_WEIGHT
 from escher_core.friction.config import EstimatorConfig
 from escher_core.friction.lifecycle import ContactState, EstimationLifecycle, RunCode
+from escher_core.friction.observer import ORIENTATIONS
 from escher_core.friction.run import EstimationRun, RunOutput
 from escher_core.friction.ticks import TickAssembler
 from escher_core.model.robot_model import RobotModel
@@ -66,6 +67,8 @@ def fill_estimate(msg: FrictionEstimate, run: EstimationRun, out: RunOutput, tic
     setting = run.observer.cog.fixed_weight
     msg.imu_weight_setting = MEASURED_IMU_WEIGHT if setting is None else float(setting)
     msg.imu_weight = [float(w) for w in run.observer.cog.imu_weight]
+    msg.orientation_source = ORIENTATIONS["estimate" if run.observer.estimated_orientation else "imu"]
+    msg.force_tare = run.observer.tare.enabled
     return msg
 
 

@@ -44,3 +44,9 @@ float64 fine_step              # N, 0 = one pass (thesis Algorithm 1); else the 
 # the CoG-acceleration fusion of eq. 5.3 (thesis 5.4.1), so that a recorded run is re-estimated alike
 float64 imu_weight_setting     # the estimator's imu_weight parameter: -1 = measured in the calibration, else fixed in [0, 1]
 float64[3] imu_weight          # the IMU's weight per world axis in use (0.5, the thesis's, until a measurement ends)
+# how eq. 5.3 used the sensors (escher_core.friction.observer; a field's zero is what a bag
+# recorded before it did, so that it re-estimates alike)
+uint8 ORIENTATION_IMU=0        # the specific force turned into the world by the IMU's own orientation
+uint8 ORIENTATION_ESTIMATE=1   # by the base estimate's (pelvis/odom) and the IMU mounting
+uint8 orientation_source
+bool force_tare                # the hand force tared in the calibration second against its setpoint

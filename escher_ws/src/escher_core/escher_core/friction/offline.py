@@ -14,7 +14,7 @@ from typing import Callable, Iterable
 from escher_core import topics
 from escher_core.friction.cog_acceleration import THESIS_IMU_WEIGHT
 from escher_core.friction.config import EstimatorConfig
-from escher_core.friction.observer import ObserverConfig
+from escher_core.friction.observer import ORIENTATIONS, ObserverConfig
 from escher_core.friction.run import EstimationRequest, EstimationRun, result_summary
 from escher_core.friction.ticks import TickAssembler
 from escher_core.model.robot_model import RobotModel
@@ -41,8 +41,16 @@ class RecordedRun:
 
 def recorded_observer(first, config: EstimatorConfig) -> ObserverConfig:
     """The live run's observer settings from its first message. Bags recorded before the message
-    had imu_weight_setting come from estimators that used the thesis's equal fusion."""
-    return config.observer(getattr(first, "imu_weight_setting", THESIS_IMU_WEIGHT))
+    had imu_weight_setting come from estimators that used the thesis's equal fusion; before it had
+    orientation_source and force_tare, from ones that used the IMU's own orientation and no tare
+    (those fields' zero)."""
+    source = {code: name for name, code in ORIENTATIONS.items()}
+    code = int(getattr(first, "orientation_source", 0))
+    if code not in source:
+        raise OfflineError(f"the recorded orientation_source {code} is not one this estimator knows "
+                           f"({', '.join(f'{c} = {n}' for c, n in source.items())})")
+    return config.observer(getattr(first, "imu_weight_setting", THESIS_IMU_WEIGHT), source[code],
+                           bool(getattr(first, "force_tare", False)))
 
 
 def recorded_run(messages: Messages, config: EstimatorConfig | None = None) -> RecordedRun:

@@ -119,7 +119,7 @@ class EstimationRun:
             fine_step=request.fine_step or None)
         self.t_calibrated = t0 + request.calibration_time
         if request.calibration_time > 0:
-            self.observer.cog.start_calibration()
+            self.observer.start_calibration(self.setpoint(0.0))
         self.window: deque[tuple[float, float, float]] = deque()
         self.result: FrictionResult | None = None
         self.t_end: float | None = None
@@ -144,8 +144,8 @@ class EstimationRun:
         if tick.t < self.t_calibrated - 1e-9:      # F_T,d = 0 while the IMU bias is estimated
             phase, f_t_d = "calibrating", 0.0
         else:
-            if self.observer.cog.calibrating:
-                self.observer.cog.finish_calibration()
+            if self.observer.calibrating:
+                self.observer.finish_calibration()
             if self.result is None and alg.update(tick.t, f_t, f_n):
                 self.result, self.t_end, self.f_t_at_end = alg.result, tick.t, alg.setpoint
             if self.result is None:

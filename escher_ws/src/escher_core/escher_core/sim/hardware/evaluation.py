@@ -16,6 +16,7 @@ import numpy as np
 
 from escher_core.control import MomentumController
 from escher_core.control.sim_loop import ClosedLoop
+from escher_core.model import names
 from escher_core.rotations import quat_to_matrix
 from escher_core.sim.hardware import hardware_world
 from escher_core.state.robot_view import RobotView
@@ -125,7 +126,7 @@ def hand_force(profile="realistic", seed: int | None = None, normal: float = 15.
         raise RuntimeError("the right palm is not on the box after the joint hold")
     loop.run(0.2)
     loop.run(1.0, before_tick=lambda k: ctrl.set_contact_weights({"right_hand": (k + 1) / 1000.0}))
-    ctrl.set_hand_wrench("right", [0.0, 0.0, normal])
+    ctrl.set_hand_wrench(names.hand("right"), [0.0, 0.0, normal])
     fn = []
     loop.run(1.5, on_tick=lambda k, r: fn.append(world.ground_truth().palms["right"].force[2])
              if k >= 1000 else None)
