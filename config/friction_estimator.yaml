@@ -67,6 +67,13 @@ friction_estimator:
     default_value: true
     description: "tare the eq. 5.3 hand force in the calibration second against its setpoint [0, 0, F_N,d]: removes the ankle F/T offsets and the model's mass error (escher_core/friction/tare.py)"
     read_only: true
+  imu_crossover_hz:
+    type: double
+    default_value: 0.3
+    description: "Hz: below it the CoG acceleration of eq. 5.3 follows the IMU, whose specific force is turned by the same orientation as the ankle forces (a tilt error of the base estimate cancels); above it the fusion (imu_weight). 0 = the fusion alone (the thesis's)"
+    read_only: true
+    validation:
+      gt_eq<>: [0.0]
   progress_rate:
     type: double
     default_value: 50.0

@@ -96,3 +96,27 @@ def test_a_bag_keeps_the_fusion_it_was_recorded_with():
     assert recorded_observer(SimpleNamespace(), config).imu_weight == 0.5
     assert recorded_observer(SimpleNamespace(imu_weight_setting=-1.0), config).imu_weight is None
     assert recorded_observer(SimpleNamespace(imu_weight_setting=0.25), config).imu_weight == 0.25
+
+
+def test_below_the_crossover_the_estimate_follows_the_imu():
+    """A slow difference between the IMU and the kinematics after the calibration (a tilt error
+    of the orientation growing at 0.01 m/s^2 per s) is followed by the crossover's estimate and
+    not by the fusion alone (which follows the kinematics with its small measured weight)."""
+    def run(crossover_hz: float) -> float:
+        cog = CogAcceleration(DT, imu_weight=0.05, crossover_hz=crossover_hz)
+        cog.start_calibration()
+        for i in range(1000):
+            cog(np.array([0.0, 0.0, 9.81]), np.eye(3), np.zeros(3), i * DT)
+        cog.finish_calibration()
+        for i in range(1000, 6000):      # 5 s of a slow ramp on the IMU's x axis
+            out = cog(np.array([0.01 * (i - 1000) * DT, 0.0, 9.81]), np.eye(3), np.zeros(3), i * DT)
+        return float(out[0])
+    # the ramp is 0.05 m/s^2 at the end; a 0.3 Hz first order lags it by 0.01 * 1/(2 pi 0.3) = 0.005
+    assert run(0.3) == pytest.approx(0.045, abs=0.003)
+    assert run(0.0) == pytest.approx(0.05 * 0.05, abs=0.001)
+
+
+@pytest.mark.parametrize("bad", [-0.1, math.nan, math.inf])
+def test_a_crossover_that_is_not_a_frequency_is_refused(bad):
+    with pytest.raises(ValueError, match=r"crossover_hz = .* is not accepted: 0 \(off\) or a finite number > 0"):
+        CogAcceleration(DT, crossover_hz=bad)

@@ -69,6 +69,7 @@ def fill_estimate(msg: FrictionEstimate, run: EstimationRun, out: RunOutput, tic
     msg.imu_weight = [float(w) for w in run.observer.cog.imu_weight]
     msg.orientation_source = ORIENTATIONS["estimate" if run.observer.estimated_orientation else "imu"]
     msg.force_tare = run.observer.tare.enabled
+    msg.imu_crossover_hz = float(run.observer.config.crossover_hz)
     return msg
 
 

@@ -50,3 +50,4 @@ uint8 ORIENTATION_IMU=0        # the specific force turned into the world by the
 uint8 ORIENTATION_ESTIMATE=1   # by the base estimate's (pelvis/odom) and the IMU mounting
 uint8 orientation_source
 bool force_tare                # the hand force tared in the calibration second against its setpoint
+float64 imu_crossover_hz       # Hz: below it the CoG acceleration follows the IMU; 0 = the fusion alone

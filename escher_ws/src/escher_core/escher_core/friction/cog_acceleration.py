@@ -2,6 +2,8 @@
 and the CoG acceleration from the kinematics (joint states + base odometry)."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from escher_core.friction.filters import LowPass, RandomWalkKalman
@@ -66,14 +68,25 @@ class CogAcceleration:
     and odometry are noise-free, so w comes out near 0 and the estimate follows the kinematics; a
     robot whose base velocity is estimated would measure a larger w.
 
+    crossover_hz > 0 (beyond the thesis; issue 15): below it the estimate follows the IMU,
+    fused + LP(a_imu - fused) (a first-order low-pass at crossover_hz: complementary filtering).
+    The IMU's specific force is turned into the world by the same estimated orientation as the
+    ankle forces of eq. 5.3, so a tilt error of that orientation cancels between the two (the
+    kinematic acceleration, gravity-free, cannot cancel it: 0.1 mrad of tilt is 0.075 N at the hand
+    for a 77 kg robot); the IMU's noise below the crossover is small (0.3 Hz: 0.05 N). 0 = the
+    fusion alone (the thesis's).
+
     imu_std: IMU specific-force noise (m/s^2); jerk_std: the Kalman model's random-walk rate
     (m/s^3); kinematic_cutoff_hz: low-pass of the finite-differenced CoM velocity.
     """
 
     def __init__(self, dt: float, imu_std: float = 0.05, jerk_std: float = 20.0,
                  kinematic_cutoff_hz: float = 10.0, imu_weight: float | None = None,
-                 window: float = 0.25):
+                 window: float = 0.25, crossover_hz: float = 0.0):
         check_imu_weight(imu_weight)
+        if not (math.isfinite(crossover_hz) and crossover_hz >= 0):
+            raise ValueError(f"crossover_hz = {crossover_hz} is not accepted: 0 (off) or a finite number > 0 (Hz)")
+        self.crossover = LowPass(crossover_hz, dt) if crossover_hz > 0 else None
         self.dt = dt
         self.imu_filter = RandomWalkKalman(imu_std, jerk_std, dt)
         self.kinematic_filter = LowPass(kinematic_cutoff_hz, dt)
@@ -99,6 +112,8 @@ class CogAcceleration:
         if self._bias_n:
             self.bias = self._bias_sum / self._bias_n
             self.imu_filter.x = None if self.imu_filter.x is None else self.imu_filter.x - self.bias
+        if self.crossover is not None:
+            self.crossover.y = np.zeros(3)   # the bias makes the IMU's mean the kinematic one
         n = len(self._samples["kin"])
         if self.fixed_weight is None and n > 1:
             window = min(self.window_ticks, n // 2 or 1)
@@ -127,4 +142,7 @@ class CogAcceleration:
             self._samples["imu"].append(a_imu.copy())
             self._samples["kin"].append(a_kin.copy())
         w = self.imu_weight
-        return w * a_imu + (1.0 - w) * a_kin
+        fused = w * a_imu + (1.0 - w) * a_kin
+        if self.crossover is None:
+            return fused
+        return fused + self.crossover(a_imu - fused)

@@ -28,6 +28,7 @@ class EstimatorConfig(FromParameters):
     imu_weight: float
     orientation_source: str
     force_tare: bool
+    imu_crossover_hz: float
     progress_rate: float
     controller_node: str
     probe_friction: float
@@ -39,14 +40,16 @@ class EstimatorConfig(FromParameters):
         imu_weight_from_setting(self.imu_weight)     # -1 or [0, 1] (ValueError otherwise)
 
     def observer(self, imu_weight_setting: float | None = None, orientation: str | None = None,
-                 force_tare: bool | None = None) -> ObserverConfig:
+                 force_tare: bool | None = None, crossover_hz: float | None = None) -> ObserverConfig:
         """The eq. 5.3 observer's settings; a given `imu_weight_setting` (-1 or [0, 1]),
-        `orientation` ("estimate", "imu") or `force_tare` replaces the parameter (a recorded run's)."""
+        `orientation` ("estimate", "imu"), `force_tare` or `crossover_hz` replaces the parameter
+        (a recorded run's)."""
         setting = self.imu_weight if imu_weight_setting is None else imu_weight_setting
         return ObserverConfig(dt=self.dt, force_cutoff_hz=self.force_cutoff_hz,
                               imu_weight=imu_weight_from_setting(setting),
                               orientation=self.orientation_source if orientation is None else orientation,
-                              force_tare=self.force_tare if force_tare is None else bool(force_tare))
+                              force_tare=self.force_tare if force_tare is None else bool(force_tare),
+                              crossover_hz=self.imu_crossover_hz if crossover_hz is None else float(crossover_hz))
 
     def request(self, hand: str, normal_force: float, step: float, step_period: float = 0.0,
                 hold_time: float = -1.0, max_tangential_force: float = 0.0, direction: str = "",

@@ -9,6 +9,8 @@ before them re-runs with the old way, their zero):
   from the model.
 - force_tare: the hand force tared in the calibration second against its setpoint
   (escher_core.friction.tare: the F/T offsets and the model's mass error).
+- crossover_hz: below it the CoG acceleration follows the IMU (escher_core.friction.
+  cog_acceleration), so that a tilt error of the orientation cancels against the ankle forces'.
 """
 from __future__ import annotations
 
@@ -44,6 +46,7 @@ class ObserverConfig:
                                      # the request's average_window)
     orientation: str = "imu"         # ORIENTATIONS: whose orientation turns the specific force (module doc)
     force_tare: bool = False         # tare the hand force in the calibration second (module doc)
+    crossover_hz: float = 0.0        # Hz: below it the CoG acceleration follows the IMU (module doc)
 
     def __post_init__(self):
         if not self.dt > 0:
@@ -65,14 +68,14 @@ class HandForceObserver:
     """
 
     def __init__(self, model: RobotModel, hand: str, config: ObserverConfig):
-        self.model = model
+        self.model, self.config = model, config
         self.hand = names.check_hand(hand)
         self.palm_frame = names.CONTACT_FRAMES[hand]
         self.foot_mass = {foot: mass_below_joint(model.urdf_path, frame)
                           for foot, frame in names.ANKLE_FT_FRAMES.items()}
         self.force_filter = {foot: LowPass(config.force_cutoff_hz, config.dt) for foot in names.FEET}
         self.cog = CogAcceleration(config.dt, config.imu_std, config.imu_jerk_std, config.kinematic_cutoff_hz,
-                                   config.imu_weight, config.fusion_window)
+                                   config.imu_weight, config.fusion_window, config.crossover_hz)
         self.estimated_orientation = config.orientation == "estimate"
         self.tare = ForceTare(model.mass, config.force_tare)
         self.setpoint = np.zeros(3)      # N, palm frame: what the hand holds while calibrating

@@ -42,15 +42,15 @@ class RecordedRun:
 def recorded_observer(first, config: EstimatorConfig) -> ObserverConfig:
     """The live run's observer settings from its first message. Bags recorded before the message
     had imu_weight_setting come from estimators that used the thesis's equal fusion; before it had
-    orientation_source and force_tare, from ones that used the IMU's own orientation and no tare
-    (those fields' zero)."""
+    orientation_source, force_tare and imu_crossover_hz, from ones that used the IMU's own
+    orientation, no tare and the fusion alone (those fields' zero)."""
     source = {code: name for name, code in ORIENTATIONS.items()}
     code = int(getattr(first, "orientation_source", 0))
     if code not in source:
         raise OfflineError(f"the recorded orientation_source {code} is not one this estimator knows "
                            f"({', '.join(f'{c} = {n}' for c, n in source.items())})")
     return config.observer(getattr(first, "imu_weight_setting", THESIS_IMU_WEIGHT), source[code],
-                           bool(getattr(first, "force_tare", False)))
+                           bool(getattr(first, "force_tare", False)), float(getattr(first, "imu_crossover_hz", 0.0)))
 
 
 def recorded_run(messages: Messages, config: EstimatorConfig | None = None) -> RecordedRun:
