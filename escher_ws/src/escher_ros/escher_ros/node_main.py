@@ -15,6 +15,8 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
+from escher_ros.transport import use_escher_profile
+
 EXIT_BAD_PARAMETER = 2
 
 
@@ -29,6 +31,7 @@ def run_node(name: str, make_node: Callable[[], Node], argv: list[str] | None = 
     with its own loop. signals=False: rclpy installs no signal handlers (the node handles SIGINT
     and SIGTERM itself, e.g. to close a bag).
     """
+    use_escher_profile()
     rclpy.init(args=argv if argv is not None else sys.argv,
                signal_handler_options=SignalHandlerOptions.ALL if signals else SignalHandlerOptions.NO)
     try:
