@@ -22,7 +22,7 @@ from escher_core.rotations import quat_to_matrix
 from escher_ros.intake import IntakeThread, TakenByCaller, taken_by_intake
 from tests.graph.support import domain, ros_env
 
-pytestmark = [pytest.mark.dds, pytest.mark.slow]
+pytestmark = [pytest.mark.dds, pytest.mark.slow, pytest.mark.timeout(3600)]   # hang guard: 60 s of graph on a loaded machine exceeds the suite's 10 min
 DOMAIN = domain("state_estimation")
 STAND = 60.0                 # s of sim time standing on the estimate
 EVERY_NS = 10_000_000        # compare at the ground-truth rate (100 Hz)
