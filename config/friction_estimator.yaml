@@ -69,8 +69,8 @@ friction_estimator:
     read_only: true
   imu_crossover_hz:
     type: double
-    default_value: 0.3
-    description: "Hz: below it the CoG acceleration of eq. 5.3 follows the IMU, whose specific force is turned by the same orientation as the ankle forces (a tilt error of the base estimate cancels); above it the fusion (imu_weight). 0 = the fusion alone (the thesis's)"
+    default_value: 0.0
+    description: "Hz: below it the CoG acceleration of eq. 5.3 follows the IMU, whose specific force is turned by the same orientation as the ankle forces (a tilt error of the base estimate cancels); above it the fusion (imu_weight). 0 = the fusion alone (the thesis's, the default: 0.3 Hz measured worse, docs/usage.md)"
     read_only: true
     validation:
       gt_eq<>: [0.0]

@@ -2,10 +2,11 @@
 measurement (the mean F_T, F_N over the average window at a period end) with the mean of the
 recorded /ground_truth hand wrench over the same window, for several CoG-acceleration fusions.
 
-    .venv/bin/python tools/observer_accuracy.py BAG [--imu-weight -1 0.5 ...]
+    .venv/bin/python tools/observer_accuracy.py BAG [--imu-weight -1 0.5 ...] [--crossover-hz 0.3 0 ...]
 
 -1 is the estimator's default (the IMU weight measured in the calibration second), 0.5 the
-thesis's equal fusion, 0 kinematics only, 1 IMU only. Needs a bag recorded with /ground_truth/*
+thesis's equal fusion, 0 kinematics only, 1 IMU only; --crossover-hz the frequency below which the
+CoG acceleration follows the IMU (0 = the fusion alone; default: config/friction_estimator.yaml's). Needs a bag recorded with /ground_truth/*
 (escher demo --record PATH records it). Prints, per setting, mu_s and the rms / largest errors
 of F_T (N), F_N (N) and F_T / F_N over the measurements.
 """
@@ -53,17 +54,18 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("bag")
     parser.add_argument("--imu-weight", type=float, nargs="+", default=[-1.0, 0.5])
+    parser.add_argument("--crossover-hz", type=float, nargs="+", default=[None])
     args = parser.parse_args(argv)
     model = RobotModel()
     try:
         with BagReader(args.bag) as reader:
-            for setting in args.imu_weight:
-                config = EstimatorConfig.load().observer(setting)
+            for setting, crossover in ((w, c) for w in args.imu_weight for c in args.crossover_hz):
+                config = EstimatorConfig.load().observer(setting, crossover_hz=crossover)
                 run, rec = rerun(reader.messages_present, model, config)
                 e = errors(run, ground_truth(reader, rec.request.hand))
                 rms, worst = np.sqrt((e ** 2).mean(axis=0)), np.abs(e).max(axis=0)
                 weight = ", ".join(f"{w:.3f}" for w in run.observer.cog.imu_weight)
-                print(f"imu_weight {setting:+.2f} (used: {weight}): mu_s {run.result.mu_s:.5f} | over "
+                print(f"imu_weight {setting:+.2f} (used: {weight}), crossover {config.crossover_hz:g} Hz: mu_s {run.result.mu_s:.5f} | over "
                       f"{len(e)} measurements: F_T rms {rms[0]:.4f} max {worst[0]:.4f} N, F_N rms {rms[1]:.4f} "
                       f"max {worst[1]:.4f} N, mu rms {rms[2]:.5f} max {worst[2]:.5f}")
     except (BagError, ValueError) as err:
