@@ -35,7 +35,8 @@ DOMAINS: dict[str, int] = {
     "end_to_end": 66, "end_to_end_offline": 67, "end_to_end_large_step": 68,
     "bag_replay": 69,
     "bag_durability": 70, "bag_durability_kill": 71,   # tools/bag_durability.py --domain 70
-    "walking": 72, "teleop": 73, "walk_in_demo": 74,
+    "state_estimation": 72,
+    "walking": 73, "teleop": 74, "walk_in_demo": 75,
 }
 assert len(set(DOMAINS.values())) == len(DOMAINS), "two test subjects share a DDS domain"
 

@@ -36,11 +36,11 @@ class WalkWatch:
         group = TakenByCaller()
         self.subs = {name: node.create_subscription(kind, name, taken_by_intake, RELIABLE_DEPTH, callback_group=group)
                      for name, kind in ((topics.CONTROLLER_STATUS, ControllerStatus), (topics.JOINT_STATES, JointState),
-                                        (topics.GROUND_TRUTH_ODOM, Odometry))}
+                                        (topics.GROUND_TRUTH_ODOMETRY, Odometry))}
         self._resolved = {sub.topic_name: name for name, sub in self.subs.items()}
         self.status: list[bytes] = []
         self.latest: dict[str, bytes] = {}
-        self.history: dict[str, list[bytes]] = {topics.JOINT_STATES: [], topics.GROUND_TRUTH_ODOM: []}
+        self.history: dict[str, list[bytes]] = {topics.JOINT_STATES: [], topics.GROUND_TRUTH_ODOMETRY: []}
         self.recording = False          # keep the joint states and the true base (during a walk)
         self.lock = threading.Lock()
         self.plans: list[FootstepPlan] = []
@@ -91,14 +91,14 @@ class WalkWatch:
     def min_pelvis_height(self) -> float:
         """Lowest true pelvis height (m) among the kept ground-truth odometry."""
         with self.lock:
-            raw = list(self.history[topics.GROUND_TRUTH_ODOM])
+            raw = list(self.history[topics.GROUND_TRUTH_ODOMETRY])
         return min((deserialize_message(d, Odometry).pose.pose.position.z for d in raw), default=math.inf)
 
     # ------------------------------------------------------------------ the truth (report only)
     def true_state(self) -> tuple[np.ndarray, np.ndarray] | None:
         """(q, v) of the true floating base with the last joint states, or None before both came."""
         with self.lock:
-            odom, joints = self.latest.get(topics.GROUND_TRUTH_ODOM), self.latest.get(topics.JOINT_STATES)
+            odom, joints = self.latest.get(topics.GROUND_TRUTH_ODOMETRY), self.latest.get(topics.JOINT_STATES)
         if odom is None or joints is None:
             return None
         q, v, _ = messages.robot_state(deserialize_message(odom, Odometry), deserialize_message(joints, JointState),

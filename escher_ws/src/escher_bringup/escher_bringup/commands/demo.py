@@ -14,7 +14,7 @@ import time
 from pathlib import Path
 
 from escher_bringup.commands.estimate import add_estimate_arguments, estimate_request, print_progress
-from escher_bringup.commands.launch import graph_nodes
+from escher_bringup.commands.launch import add_sensor_arguments, graph_nodes
 from escher_bringup.commands.validate import finite_nonnegative, finite_positive
 from escher_core import paths, topics
 from escher_core.friction.plot import plot_run, record_of
@@ -34,6 +34,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_estimate_arguments(p)
     p.add_argument("--walk-in", type=finite_nonnegative("--walk-in"), default=0.0, metavar="D",
                    help="m: start D m further back from the box and walk to the standing spot first")
+    add_sensor_arguments(p)
     p.add_argument("--record", metavar="PATH", help="record the run to this MCAP bag")
     p.add_argument("--plot", metavar="PNG", default=str(paths.repo_root() / "build" / "demo" / "estimate.png"),
                    help="plot of F_T, F_N and mu over time (default build/demo/estimate.png)")
@@ -51,11 +52,12 @@ def run(args: argparse.Namespace) -> int:
     from escher_bringup.graph import Graph
 
     wall0 = time.monotonic()
-    nodes = graph_nodes("box", args.record, mu_s=args.mu_s, mu_k=args.mu_k, robot_x_offset=-args.walk_in)
+    nodes = graph_nodes("box", args.record, mu_s=args.mu_s, mu_k=args.mu_k, sensors=args.sensors, seed=args.seed,
+                        robot_x_offset=-args.walk_in)
     walk = None
     with Graph(nodes) as graph, GraphClient("escher_demo") as client:
         try:
-            say("starting comms_manager, momentum_controller, motion_manager, friction_estimator")
+            say(f"starting {', '.join(spec.name for spec in nodes)}")
             if not client.spin_until(lambda: client.motion_state is not None or graph.dead(), 120):
                 raise GraphError(f"no {topics.MOTION_STATE} within 120 s")
             if graph.dead():
