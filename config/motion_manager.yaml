@@ -74,11 +74,42 @@ motion_manager:
     description: "s the palm speed must stay above the threshold before the safeguard trips"
     validation:
       gt_eq<>: [0.0]
+  # the support region (thesis 5.1, 5.5): the static-equilibrium CoM region of the contacts
+  # holding the robot, with the controller's friction.<contact> and limits.*_max_force
+  controller_node:
+    type: string
+    default_value: momentum_controller
+    description: "the controller whose friction and force-limit parameters the support region uses (a node name, relative)"
+    read_only: true
+  support_region_rate:
+    type: double
+    default_value: 50.0
+    description: "Hz of sim time: at most this many checks (and recomputations) of the support region per s"
+    validation:
+      gt<>: [0.0]
+  support_position_tolerance:
+    type: double
+    default_value: 0.005
+    description: "m, a contact frame that moved this far recomputes the support region"
+    validation:
+      gt_eq<>: [0.0]
+  support_angle_tolerance:
+    type: double
+    default_value: 0.02
+    description: "rad (about), a contact frame that turned this far recomputes the support region"
+    validation:
+      gt_eq<>: [0.0]
+  com_outside_margin:
+    type: double
+    default_value: 0.01
+    description: "m, a CoM ground projection this far outside the support region is reported (COM_OUTSIDE_SUPPORT)"
+    validation:
+      gt_eq<>: [0.0]
   # fall detection
   fall_dcm_margin:
     type: double
     default_value: 0.05
-    description: "m, a DCM this far outside the support polygon is a fall"
+    description: "m, a DCM this far outside the support region is a fall"
     validation:
       gt_eq<>: [0.0]
   fall_tilt_limit:
@@ -102,7 +133,7 @@ motion_manager:
   stable_dcm_margin:
     type: double
     default_value: 0.01
-    description: "m, the DCM must be at least this far inside the support polygon"
+    description: "m, the DCM and the CoM ground projection must be at least this far inside the support region"
   stable_tilt_limit:
     type: double
     default_value: 0.2

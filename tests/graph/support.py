@@ -33,6 +33,7 @@ DOMAINS: dict[str, int] = {
     "multicontact": 65,
     "end_to_end": 66, "end_to_end_offline": 67, "end_to_end_large_step": 68,
     "bag_replay": 69,
+    "support_region": 70,
 }
 assert len(set(DOMAINS.values())) == len(DOMAINS), "two test subjects share a DDS domain"
 

@@ -5,16 +5,29 @@ import numpy as np
 
 from escher_core.motion import MotionCode, MotionConfig, MotionInputs, MotionManager
 
-# feet side by side: a 0.22 m x 0.32 m support rectangle, x in [-0.08, 0.14], y in [-0.16, 0.16]
+# ESCHER's soles (0.22 m x 0.12 m, escher.urdf) side by side on the ground, centres (0.03, +-0.10):
+# a 0.22 m x 0.32 m support rectangle, x in [-0.08, 0.14], y in [-0.16, 0.16]
 FEET = np.array([[0.14, 0.16], [-0.08, 0.16], [-0.08, 0.04], [0.14, 0.04],
                  [0.14, -0.04], [-0.08, -0.04], [-0.08, -0.16], [0.14, -0.16]])
-RIGHT_PALM = (0.45, -0.25)
+SOLES = {"left_foot": (0.03, 0.10, 0.0), "right_foot": (0.03, -0.10, 0.0)}
+RIGHT_PALM = (0.45, -0.25, 0.8)        # on a table top: the palm frame's z (the normal) up
+LEFT_PALM = (0.0, 0.3, 0.8)
 DT = 0.001
 
 
-def inputs(dcm=(0.03, 0.0), speeds=(0.0, 0.0), quat=(0.0, 0.0, 0.0, 1.0), right_palm=RIGHT_PALM):
-    return MotionInputs(dcm=dcm, support_points=FEET,
-                        hand_points={"left_hand": (0.0, 0.3), "right_hand": right_palm},
+def frames(right_palm=RIGHT_PALM, **moved) -> dict:
+    """{contact: (position, rotation)}: soles flat on the ground, palms on horizontal surfaces."""
+    pos = {**SOLES, "left_hand": LEFT_PALM, "right_hand": right_palm, **moved}
+    return {c: (np.array(p, dtype=float), np.eye(3)) for c, p in pos.items()}
+
+
+FRAMES = frames()
+
+
+def inputs(dcm=(0.03, 0.0), speeds=(0.0, 0.0), quat=(0.0, 0.0, 0.0, 1.0), right_palm=RIGHT_PALM, com=None):
+    """One tick's inputs; the CoM is at the DCM (a robot at rest) unless given."""
+    return MotionInputs(dcm=dcm, com=dcm if com is None else com,
+                        contact_frames=FRAMES if right_palm == RIGHT_PALM else frames(right_palm),
                         hand_speeds={"left_hand": speeds[0], "right_hand": speeds[1]}, base_orientation=quat)
 
 

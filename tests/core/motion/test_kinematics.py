@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 
+from escher_core.model import names
 from escher_core.motion.kinematics import MotionKinematics
 
 
@@ -24,8 +25,12 @@ def test_dcm_of_a_robot_at_rest_is_its_com(kin):
     q, v = standing_q(kin), np.zeros(kin.model.nv)
     inp = kin.inputs(q, v)
     com = kin.model.com_position(q)
-    assert np.allclose(inp.dcm[:2], com[:2], atol=1e-12)
-    assert inp.support_points.shape == (8, 3)
+    assert np.allclose(inp.dcm[:2], com[:2], atol=1e-12) and np.allclose(inp.com, com, atol=1e-12)
+    assert set(inp.contact_frames) == set(names.CONTACTS)
+    for contact in names.FEET:      # each sole frame: its origin the mean of the sole's corners
+        p, r = inp.contact_frames[contact]
+        assert np.allclose(p, kin.model.contact_points_world(contact).mean(axis=0), atol=1e-12)
+        assert np.allclose(r.T @ r, np.eye(3), atol=1e-9)
     assert inp.hand_speeds == {"left_hand": 0.0, "right_hand": 0.0}
 
 
@@ -34,7 +39,7 @@ def test_dcm_shifts_by_velocity_over_omega(kin):
     v[0] = 0.2                                   # base (and whole robot) moving at 0.2 m/s along x
     inp = kin.inputs(q, v)
     com = kin.model.com_position(q)
-    ground = float(np.mean(inp.support_points[:, 2]))
+    ground = float(np.mean([kin.model.contact_points_world(f)[:, 2] for f in names.FEET]))
     omega = math.sqrt(9.81 / (com[2] - ground))
     assert inp.dcm[0] == pytest.approx(com[0] + 0.2 / omega, abs=1e-6)
     assert inp.hand_speeds["left_hand"] == pytest.approx(0.2, abs=1e-9)
@@ -44,7 +49,7 @@ def test_palm_speed_under_base_yaw_rate(kin):
     q, v = standing_q(kin), np.zeros(kin.model.nv)
     v[5] = 0.5                                   # yaw rate 0.5 rad/s about the pelvis z axis
     inp = kin.inputs(q, v)
-    r = inp.hand_points["right_hand"][:2] - q[:2]     # palm offset from the pelvis axis, m
+    r = inp.contact_frames["right_hand"][0][:2] - q[:2]     # palm offset from the pelvis axis, m
     assert inp.hand_speeds["right_hand"] == pytest.approx(0.5 * np.linalg.norm(r), rel=1e-9)
 
 

@@ -106,7 +106,7 @@ def test_fall_by_dcm_margin_and_by_tilt():
     assert mm.behavior == "stand"
     clock.run(0.3, inputs(dcm=(0.21, 0.0)))
     assert mm.behavior == "fall" and mm.output().code == MotionCode.FALL_DETECTED
-    assert "outside the support polygon" in mm.output().message
+    assert "outside the support region" in mm.output().message
     mm, clock = drive("stand")
     a = 0.5 * 0.55
     clock.run(0.3, inputs(quat=(math.sin(a), 0.0, 0.0, math.cos(a))))   # 0.55 rad < 0.6 rad
@@ -123,15 +123,23 @@ def test_fall_needs_the_condition_for_the_debounce_time():
     assert mm.behavior == "stand"
 
 
-def test_hand_contact_enlarges_the_support_region():
-    mm, clock = drive("multi_contact")
-    clock.run(1.5)
-    # DCM beyond the feet towards the right palm (0.45, -0.25): inside feet + palm hull
-    clock.run(0.3, inputs(dcm=(0.25, -0.08)))
+def test_hand_contact_enlarges_the_support_region_by_what_its_force_and_friction_hold():
+    # a 50 N hand on the table at (0.45, -0.25, 0.8), mu 0.2: the static-equilibrium region reaches
+    # about 0.03 m past the toes (x = 0.14), not the hull of feet and palm
+    mm, clock = drive("stand_manipulate")
+    ok(mm.set_contact("right_hand", True, 50.0))
+    clock.run(2.6)
+    clock.run(0.3, inputs(dcm=(0.21, -0.08)))       # 0.07 m past the toes, 0.04 m outside the region
     assert mm.behavior == "multi_contact"
     mm, clock = drive("stand_manipulate")
-    clock.run(0.3, inputs(dcm=(0.25, -0.08)))
+    clock.run(0.3, inputs(dcm=(0.21, -0.08)))       # feet only: 0.07 m outside, beyond the 0.05 m margin
     assert mm.behavior == "fall"
+    # inside the hull of feet and palm, but no 50 N hand holds the CoM there (the hull was optimistic)
+    mm, clock = drive("stand_manipulate")
+    ok(mm.set_contact("right_hand", True, 50.0))
+    clock.run(2.6)
+    clock.run(0.3, inputs(dcm=(0.25, -0.08)))
+    assert mm.behavior == "fall" and "outside the support region" in mm.output().message
 
 
 def test_stable_stand_conditions():

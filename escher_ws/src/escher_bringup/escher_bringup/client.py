@@ -6,9 +6,11 @@ from __future__ import annotations
 
 from escher_interfaces.msg import FrictionEstimate, MotionState
 from escher_interfaces.srv import EstimateFriction, SetBehavior, SetContact
-from geometry_msgs.msg import WrenchStamped
+from geometry_msgs.msg import PolygonStamped, WrenchStamped
+from rcl_interfaces.msg import ParameterEvent
 from rcl_interfaces.srv import GetParameters
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.parameter import parameter_value_to_python
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_parameter_events
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
@@ -16,6 +18,7 @@ from escher_core import messages, topics
 from escher_core.model import names
 from escher_core.model.postures import HAND_TO_BOX_PATH, POSTURES
 from escher_core.motion.codes import RETRY_LATER
+from escher_core.support.polygon import polygon_area
 from escher_ros.session import Session, SessionError
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -39,6 +42,11 @@ class GraphClient(Session):
         self.node.create_subscription(WrenchStamped, topics.ground_truth_hand(names.hand("right"), "wrench"),
                                       self._on_truth, 100)
         self.posture_pub = self.node.create_publisher(JointState, topics.POSTURE_TARGET, 10)
+        self.support_regions: list[tuple[float, float]] = []   # (stamp s, area m^2) of each published region
+        self.node.create_subscription(PolygonStamped, topics.SUPPORT_REGION, self._on_region, LATCHED)
+        self.parameter_changes: list[tuple[float, str, str, object]] = []   # (stamp s, node, name, value)
+        self.node.create_subscription(ParameterEvent, topics.PARAMETER_EVENTS, self._on_parameters,
+                                      qos_profile_parameter_events)
 
     def _on_state(self, msg: MotionState) -> None:
         self.motion_state = msg
@@ -46,6 +54,20 @@ class GraphClient(Session):
     def _on_truth(self, msg: WrenchStamped) -> None:
         f = msg.wrench.force
         self.true_hand.append((messages.stamp_seconds(msg), f.x, f.y, f.z))
+
+    def _on_region(self, msg: PolygonStamped) -> None:
+        area = polygon_area([(p.x, p.y) for p in msg.polygon.points])
+        self.support_regions.append((messages.stamp_seconds(msg), area))
+
+    def _on_parameters(self, msg: ParameterEvent) -> None:
+        for p in msg.changed_parameters:
+            self.parameter_changes.append((messages.time_seconds(msg.stamp), msg.node.rsplit("/", 1)[-1], p.name,
+                                           parameter_value_to_python(p.value)))
+
+    def support_area(self, before: float | None = None) -> float | None:
+        """m^2 of the last support region published (stamped before `before` s, when given)."""
+        areas = [a for t, a in self.support_regions if before is None or t < before]
+        return areas[-1] if areas else None
 
     def _on_clock(self, msg: Clock) -> None:
         self.sim_time = messages.time_seconds(msg.clock)

@@ -19,6 +19,8 @@ BAG_RECORDER = "bag_recorder"
 BAG_PLAYER = "bag_player"
 
 CLOCK = "/clock"
+# every rclpy node publishes its parameter changes here (absolute, as rclpy's publisher is)
+PARAMETER_EVENTS = "/parameter_events"
 
 # sensors (comms manager: what ESCHER's hardware publishes)
 JOINT_STATES = "joint_states"
@@ -53,6 +55,7 @@ MOTION_HAND_WRENCH = f"{MOTION_MANAGER}/hand_wrench"
 HAND_TASK_WEIGHTS = f"{MOTION_MANAGER}/hand_task_weights"
 CONTROLLER_ACTIVE = f"{MOTION_MANAGER}/controller_active"
 SUSPEND_SLIP_SAFEGUARD = f"{MOTION_MANAGER}/suspend_slip_safeguard"
+SUPPORT_REGION = f"{MOTION_MANAGER}/support_region"
 
 # momentum controller
 CONTROLLER_STATUS = f"{MOMENTUM_CONTROLLER}/status"

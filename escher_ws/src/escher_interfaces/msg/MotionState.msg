@@ -24,6 +24,8 @@ uint8 STATE_ESTIMATE_STALE=24   # the state estimate is too old: the hands are d
 uint8 HAND_RELEASED=25          # a hand deloaded and released
 uint8 TIME_WENT_BACK=26         # sim time went back (a reset)
 uint8 AUTO_STAND=27             # auto_stand_time reached
+uint8 COM_OUTSIDE_SUPPORT=28    # the CoM's ground projection left the support region
+uint8 COM_INSIDE_SUPPORT=29     # ... and is back inside it
 std_msgs/Header header
 string behavior        # e.g. "stand", "stand_manipulate", "multi_contact"
 string locomotion
@@ -31,5 +33,5 @@ string manipulation
 string attention
 string[] contacts      # hands currently in contact ("left_hand", "right_hand")
 float64[] contact_weights   # loading of each contact in [0, 1]
-string message         # why the last transition happened
+string message         # why the last transition happened (or the last event)
 uint8 code             # ... as a code (the constants above)

@@ -11,8 +11,13 @@ Published (reliable, transient-local, on change):
            ~/state (MotionState), ~/contact_set (ContactSet: contacts + loading weights the
            controller may use; empty in joint hold), ~/hand_wrench (HandWrenchSetpoint, one per hand,
            palm contact frame), ~/hand_task_weights (ContactSet type: names left_hand/right_hand,
-           hand task weight scales in [0, 1]), ~/controller_active (std_msgs/Bool: false = joint hold)
-Subscribed: joint_states (sensor_msgs/JointState), pelvis/odom (nav_msgs/Odometry, REP 105)
+           hand task weight scales in [0, 1]), ~/controller_active (std_msgs/Bool: false = joint hold),
+           ~/support_region (geometry_msgs/PolygonStamped, frame world: the static-equilibrium CoM
+           region of the contacts holding the robot, CCW, z = the lowest contact's height; no
+           points when there is none), stamped with the sim time it was computed at
+Subscribed: joint_states (sensor_msgs/JointState), pelvis/odom (nav_msgs/Odometry, REP 105),
+           /parameter_events (the controller's friction.<contact> and limits.*_max_force; their
+           values at start from its get_parameters service: escher_ros.remote_parameters)
 Parameters: config/motion_manager.yaml (use_sim_time defaults to true).
 """
 from __future__ import annotations
@@ -23,6 +28,7 @@ from pathlib import Path
 
 from escher_interfaces.msg import ContactSet, HandWrenchSetpoint, MotionState
 from escher_interfaces.srv import SetBehavior, SetContact
+from geometry_msgs.msg import Point32, PolygonStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -34,10 +40,13 @@ from std_srvs.srv import SetBool
 from escher_core import messages, topics
 from escher_core.model import names
 from escher_core.motion import WARNINGS, MotionConfig, MotionManager, Reply
+from escher_core.motion.region import controller_parameter_names
+from escher_core.support.body import SupportBody
 from escher_ros.conversions import fill_vector, time_from_seconds
 from escher_ros.intake import IntakeThread, TakenByCaller, serialized, taken_by_intake
 from escher_ros.node_main import run_node
 from escher_ros.parameters import NodeParameters
+from escher_ros.remote_parameters import RemoteParameters
 
 NODE = topics.MOTION_MANAGER
 SENSOR_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
@@ -58,8 +67,8 @@ class MotionManagerNode(Node):
         self.params = NodeParameters(self)
         self.config = MotionConfig.from_parameters(self.params.values)
         self.update_period = 1.0 / self.params.values["update_rate"]
-        self.core = MotionManager(self.config)
         self.kinematics = self._load_kinematics(self.params.values["urdf"])
+        self.core = MotionManager(self.config, SupportBody.from_model(self.kinematics.model) if self.kinematics else None)
         self.joint_order = messages.JointOrder(self.kinematics.joint_names) if self.kinematics else None
 
         self.pub_state = self.create_publisher(MotionState, private(topics.MOTION_STATE), latched())
@@ -68,6 +77,7 @@ class MotionManagerNode(Node):
                                                 latched(len(names.HANDS)))
         self.pub_task = self.create_publisher(ContactSet, private(topics.HAND_TASK_WEIGHTS), latched())
         self.pub_active = self.create_publisher(Bool, private(topics.CONTROLLER_ACTIVE), latched())
+        self.pub_region = self.create_publisher(PolygonStamped, private(topics.SUPPORT_REGION), latched())
         # the 1 kHz sensors are taken on the intake thread, which runs the tick (escher_ros.intake:
         # no executor cost per message); the services run in the executor, under the same lock
         self.lock = threading.Lock()
@@ -83,6 +93,8 @@ class MotionManagerNode(Node):
         self.create_service(SetBehavior, private(topics.SET_BEHAVIOR), serialized(self.lock, self.on_set_behavior))
         self.create_service(SetContact, private(topics.SET_CONTACT), serialized(self.lock, self.on_set_contact))
         self.create_service(SetBool, private(topics.SUSPEND_SLIP_SAFEGUARD), serialized(self.lock, self.on_suspend))
+        self.controller = RemoteParameters(self, self.params.values["controller_node"], controller_parameter_names(),
+                                           serialized(self.lock, self.on_controller_parameter))
         self.odom: Odometry | None = None
         self.odom_data: bytes | None = None   # newer odometry, serialized, not yet needed by a tick
         self.last_tick: float | None = None
@@ -147,6 +159,14 @@ class MotionManagerNode(Node):
             else:
                 self.get_logger().info(event.message)
         self.publish()
+
+    def on_controller_parameter(self, name: str, value) -> None:
+        """A friction or force limit of the controller: the support region follows at its next check."""
+        try:
+            if self.core.support.set_controller_parameter(name, value):
+                self.get_logger().info(f"{self.controller.remote} {name} = {value}")
+        except ValueError as err:
+            self.get_logger().warn(f"{self.controller.remote} {name} ignored: {err}")
 
     # ------------------------------------------------------------------ services
     def _answered(self, what: str, reply: Reply) -> None:
@@ -216,6 +236,20 @@ class MotionManagerNode(Node):
             self.pub_task.publish(msg)
         if self._changed("active", out.controller_active, force):
             self.pub_active.publish(Bool(data=bool(out.controller_active)))
+        if self._changed("region", self.core.support.version, force):
+            self.publish_region()
+
+    def publish_region(self) -> None:
+        support = self.core.support
+        msg = PolygonStamped()
+        msg.header.frame_id = names.WORLD_FRAME
+        msg.header.stamp = time_from_seconds(support.t) if support.t is not None else self.get_clock().now().to_msg()
+        if support.polygon is not None:
+            msg.polygon.points = [Point32(x=float(x), y=float(y), z=float(support.height))
+                                  for x, y in support.polygon.vertices]
+        self.pub_region.publish(msg)
+        if support.t is not None:
+            self.get_logger().info(f"support region: {support.message}", throttle_duration_sec=1.0)
 
 
 def main(argv: list[str] | None = None) -> int:

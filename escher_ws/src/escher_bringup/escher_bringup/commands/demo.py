@@ -2,7 +2,9 @@
 
 Launch the graph, Stand Prep -> Stand -> Stand Manipulate, the right palm to the box top,
 Multi-Contact loaded to F_N,d, estimate mu_s (Algorithm 1 from the ankle sensors), widen the
-controller's friction cone with it, leave the contact, stop. Prints one JSON object with --json.
+controller's friction cone with it, leave the contact, stop. Prints one JSON object with --json;
+support_area_before_m2 / _after_m2 are the motion manager's published support region just before
+the estimator wrote the controller's friction.<hand> and 0.5 s of sim time after the estimate.
 """
 from __future__ import annotations
 
@@ -78,6 +80,12 @@ def run(args: argparse.Namespace) -> int:
             print(file=sys.stderr)
             say(response.message)
             mu_after = client.get_parameter(topics.MOMENTUM_CONTROLLER, friction)
+            client.wait_sim(0.5)       # the motion manager's region follows the new mu at its next check
+            written = [t for t, node, name, _ in client.parameter_changes
+                       if node == topics.MOMENTUM_CONTROLLER and name == friction]
+            area_before = client.support_area(before=written[-1] if written else None)
+            area_after = client.support_area()
+            say(f"support region {area_before} m^2 -> {area_after} m^2")
             records = [record_of(m) for m in client.progress]
             if records and args.plot:
                 t0 = client.progress[0].start_time
@@ -100,7 +108,8 @@ def run(args: argparse.Namespace) -> int:
         "error_percent": 100.0 * (mu - args.mu_s) / args.mu_s if math.isfinite(mu) else math.nan,
         "f_t_max": float(response.f_t_max), "f_n_at_max": float(response.f_n_at_max),
         "duration_s": float(response.duration), "controller_mu_before": mu_before,
-        "controller_mu_after": mu_after, "normal_force": args.normal_force, "step": args.step,
+        "controller_mu_after": mu_after, "support_area_before_m2": area_before,
+        "support_area_after_m2": area_after, "normal_force": args.normal_force, "step": args.step,
         "fine_step": args.fine_step,
         "fell": fell, "wall_time_s": time.monotonic() - wall0, "message": response.message,
         "plot": args.plot, "bag": args.record,

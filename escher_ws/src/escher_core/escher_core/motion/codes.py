@@ -16,7 +16,7 @@ class MotionCode(IntEnum):
     NOT_SUPPORTED = 2          # a behavior whose motion is not built (walk, step, get_up)
     ILLEGAL_TRANSITION = 3     # not in the transition table from the current behavior
     DETECTION_ONLY = 4         # fall is entered by detection, never by request
-    NO_STATE_ESTIMATE = 5      # no fresh DCM, support polygon or hand velocity yet: retry later
+    NO_STATE_ESTIMATE = 5      # no fresh DCM, CoM, support region or hand velocity yet: retry later
     NOT_STABLE = 6             # the stable-stand condition (3.2.1) does not hold yet: retry later
     NEEDS_CONTACT = 7          # multi_contact is entered by set_contact in stand_manipulate
     WRONG_BEHAVIOR = 8         # the request is not accepted in the current behavior
@@ -34,12 +34,15 @@ class MotionCode(IntEnum):
     HAND_RELEASED = 25         # a hand deloaded to 0 N and released; the last one ends multi_contact
     TIME_WENT_BACK = 26        # sim time went back (a reset): the ramps hold
     AUTO_STAND = 27            # auto_stand_time reached: stand requested
+    COM_OUTSIDE_SUPPORT = 28   # the CoM's ground projection left the support region (com_outside_margin)
+    COM_INSIDE_SUPPORT = 29    # ... and is back inside it
 
 
 # refusals a caller may retry once sim time has passed (the robot settling into a stable stand)
 RETRY_LATER = frozenset({MotionCode.NO_STATE_ESTIMATE, MotionCode.NOT_STABLE})
 # events worth a warning in a log
-WARNINGS = frozenset({MotionCode.FALL_DETECTED, MotionCode.SLIP_DETECTED, MotionCode.STATE_ESTIMATE_STALE})
+WARNINGS = frozenset({MotionCode.FALL_DETECTED, MotionCode.SLIP_DETECTED, MotionCode.STATE_ESTIMATE_STALE,
+                      MotionCode.COM_OUTSIDE_SUPPORT})
 
 
 @dataclass(frozen=True)

@@ -25,6 +25,10 @@ class MotionConfig(FromParameters):
     hand_task_weight_contact: float
     slip_velocity_threshold: float
     slip_debounce_time: float
+    support_region_rate: float
+    support_position_tolerance: float
+    support_angle_tolerance: float
+    com_outside_margin: float
     fall_dcm_margin: float
     fall_tilt_limit: float
     fall_debounce_time: float

@@ -1,5 +1,6 @@
 """The motion manager's view of the robot: the last usable state estimate and the stable-stand
-and still-hand checks on it (thesis 3.2.1, 4.3.2). World frame, m, rad, m/s, s."""
+and still-hand checks on it (thesis 3.2.1, 4.3.2), against the support region
+(escher_core.motion.region). World frame, m, rad, m/s, s."""
 from __future__ import annotations
 
 import math
@@ -9,7 +10,7 @@ import numpy as np
 from escher_core.model.names import HANDS
 from escher_core.motion.codes import MotionCode
 from escher_core.motion.signals import MotionInputs
-from escher_core.motion.support import convex_hull, signed_distance, tilt_angle
+from escher_core.motion.support import tilt_angle
 
 
 def _xy(value) -> np.ndarray | None:
@@ -22,16 +23,16 @@ def _xy(value) -> np.ndarray | None:
 
 
 class StateEstimate:
-    """The last complete estimate (DCM, foot support points, base tilt, palm points) and the last
-    complete set of palm speeds, each with the sim time it came at."""
+    """The last complete estimate (DCM, CoM, contact frames, base tilt) and the last complete set
+    of palm speeds, each with the sim time it came at."""
 
     def __init__(self, state_timeout: float):
         self.state_timeout = state_timeout
-        self.t: float | None = None          # s, stamp of the DCM / feet / tilt / palm points
+        self.t: float | None = None          # s, stamp of the DCM / CoM / contact frames / tilt
         self.speed_t: float | None = None    # s, stamp of the palm speeds
         self.dcm: np.ndarray | None = None
-        self.feet: np.ndarray | None = None
-        self.hand_points: dict[str, np.ndarray] = {}
+        self.com: np.ndarray | None = None
+        self.frames: dict | None = None      # {contact: (position (3,), rotation (3, 3))}, checked when used
         self.hand_speeds: dict[str, float] = {}
         self.tilt: float | None = None
 
@@ -42,25 +43,16 @@ class StateEstimate:
         """Keep what is complete and finite in `inputs` (sim time t, s)."""
         if inputs is None:
             return
-        dcm = _xy(inputs.dcm)
-        feet = None
-        if inputs.support_points is not None:
-            pts = np.asarray(inputs.support_points, dtype=float)
-            if pts.ndim == 2 and pts.shape[0] >= 3 and pts.shape[1] >= 2 and np.all(np.isfinite(pts[:, :2])):
-                feet = pts[:, :2].copy()
+        dcm, com = _xy(inputs.dcm), _xy(inputs.com)
+        frames = inputs.contact_frames if isinstance(inputs.contact_frames, dict) else None
         tilt = None
         if inputs.base_orientation is not None:
             try:
                 tilt = tilt_angle(inputs.base_orientation)
             except (ValueError, TypeError):
                 tilt = None
-        if dcm is not None and feet is not None and tilt is not None:
-            self.dcm, self.feet, self.tilt, self.t = dcm, feet, tilt, t
-            self.hand_points = {}
-            for h, p in (inputs.hand_points or {}).items():
-                xy = _xy(p)
-                if xy is not None and h in HANDS:
-                    self.hand_points[h] = xy
+        if dcm is not None and com is not None and frames and tilt is not None:
+            self.dcm, self.com, self.frames, self.tilt, self.t = dcm, com, frames, tilt, t
         speeds = {}
         for h, s in (inputs.hand_speeds or {}).items():
             if h in HANDS and s is not None and math.isfinite(float(s)) and float(s) >= 0.0:
@@ -68,25 +60,24 @@ class StateEstimate:
         if all(h in speeds for h in HANDS):
             self.hand_speeds, self.speed_t = speeds, t
 
-    def dcm_distance(self, hands=()) -> float | None:
-        """Signed distance (m, > 0 inside) of the last DCM to the support polygon: the feet plus
-        the palms of `hands` (those in contact)."""
-        if self.dcm is None or self.feet is None:
-            return None
-        pts = [self.feet] + [self.hand_points[h][None, :] for h in hands if h in self.hand_points]
-        return signed_distance(self.dcm, convex_hull(np.vstack(pts)))
-
-    def stable(self, now: float, hands, margin: float, tilt_limit: float,
+    def stable(self, now: float, region, margin: float, tilt_limit: float,
                stood: float | None = None, min_stand_time: float = 0.0) -> tuple[MotionCode, str]:
-        """The stable-stand condition of 3.2.1: (OK, "") or (code, why not). `stood`: s in the
-        current behavior, checked against min_stand_time when given."""
+        """The stable-stand condition of 3.2.1: (OK, "") or (code, why not). The DCM and the CoM's
+        ground projection at least `margin` m inside the support region (a SupportTracker), the
+        base tilt within tilt_limit rad; `stood`: s in the current behavior, checked against
+        min_stand_time when given."""
         if not self.fresh(self.t, now):
-            return MotionCode.NO_STATE_ESTIMATE, (f"no state estimate (DCM, support polygon, base orientation) "
+            return MotionCode.NO_STATE_ESTIMATE, (f"no state estimate (DCM, CoM, contact frames, base orientation) "
                                                   f"newer than {self.state_timeout:.2f} s")
-        d = self.dcm_distance(hands)
-        if d < margin:
-            return MotionCode.NOT_STABLE, (f"the robot is not stable: DCM is {d:+.3f} m from the support "
-                                           f"polygon edge (needs >= {margin:.3f} m inside)")
+        for what, point in (("DCM", self.dcm), ("CoM", self.com)):
+            d = region.distance(point)
+            if d is None:
+                return MotionCode.NO_STATE_ESTIMATE, f"no support region yet ({region.message})"
+            if d == -math.inf:
+                return MotionCode.NOT_STABLE, f"the robot is not stable: {region.message}"
+            if d < margin:
+                return MotionCode.NOT_STABLE, (f"the robot is not stable: {what} is {d:+.3f} m from the support "
+                                               f"region edge (needs >= {margin:.3f} m inside)")
         if self.tilt > tilt_limit:
             return MotionCode.NOT_STABLE, f"the robot is not stable: base tilt {self.tilt:.3f} rad > {tilt_limit:.3f} rad"
         if stood is not None and stood + 1e-9 < min_stand_time:

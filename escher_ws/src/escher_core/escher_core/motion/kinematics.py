@@ -1,4 +1,4 @@
-"""MotionInputs from the robot state: DCM, support points, palm positions and speeds (Pinocchio,
+"""MotionInputs from the robot state: DCM, CoM, contact frames and palm speeds (Pinocchio,
 through escher_core.model.RobotModel). No rclpy.
 
 q, v in Pinocchio's free-flyer convention (docs/architecture.md); see escher_core.messages for
@@ -29,16 +29,12 @@ class MotionKinematics:
 
     def inputs(self, q: np.ndarray, v: np.ndarray) -> MotionInputs:
         """One tick of inputs. DCM: xi = c + c_dot / omega, omega = sqrt(g / (c_z - z_ground)), with
-        z_ground the mean height of the sole corners; palm speeds = |linear velocity| of the palm
+        z_ground the mean height of the sole corners (of the sole frames); palm speeds = |linear velocity| of the palm
         frame in the world (m/s)."""
         m = self.model
         m.update(q, v)
-        feet = np.vstack([m.contact_points_world(n) for n in names.FEET])
-        ground = float(np.mean(feet[:, 2]))
+        ground = float(np.mean([m.contact_pose[f][0][2] for f in names.FEET]))   # = the corners' mean
         xi = dcm(m.com, m.vcom, omega(m.com[2] - ground, self.gravity))
-        hand_points, hand_speeds = {}, {}
-        for hand in names.HANDS:
-            hand_points[hand] = m.contact_pose[hand][0].copy()
-            hand_speeds[hand] = float(np.linalg.norm(m.contact_vel[hand][:3]))
-        return MotionInputs(dcm=xi, support_points=feet, hand_points=hand_points,
-                            hand_speeds=hand_speeds, base_orientation=np.asarray(q[3:7], dtype=float))
+        hand_speeds = {hand: float(np.linalg.norm(m.contact_vel[hand][:3])) for hand in names.HANDS}
+        return MotionInputs(dcm=xi, com=m.com.copy(), contact_frames=m.contact_pose, hand_speeds=hand_speeds,
+                            base_orientation=np.asarray(q[3:7], dtype=float))

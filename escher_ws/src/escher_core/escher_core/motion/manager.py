@@ -25,13 +25,17 @@ from escher_core.motion.config import MotionConfig
 from escher_core.motion.estimate import StateEstimate
 from escher_core.motion.loading import DELOADING, RELEASED, HandLoad, contact_request_problem
 from escher_core.motion.machines import AttentionMachine, LocomotionMachine, ManipulationMachine
+from escher_core.motion.region import SupportTracker, support_contacts
 from escher_core.motion.safeguard import SlipSafeguard
 from escher_core.motion.signals import HandSetpoint, MotionInputs, MotionOutput
-from escher_core.motion.support import FallDetector
+from escher_core.motion.support import BalanceWatch
 
 
 class MotionManager:
-    def __init__(self, config: MotionConfig | None = None):
+    """body: escher_core.support.body.SupportBody (None: ESCHER's URDF); controller: the initial
+    friction.* and limits.* of the controller (None: its parameter file's); see `support`."""
+
+    def __init__(self, config: MotionConfig | None = None, body=None, controller: dict | None = None):
         self.config = config if config is not None else MotionConfig.load()
         c = self.config
         self._behavior = BehaviorMachine(c.initial_behavior)
@@ -40,7 +44,9 @@ class MotionManager:
         self.manipulation = ManipulationMachine(man)
         self.attention = AttentionMachine(att)
         self.safeguard = SlipSafeguard(c.slip_velocity_threshold, c.slip_debounce_time)
-        self.fall_detector = FallDetector(c.fall_dcm_margin, c.fall_tilt_limit, c.fall_debounce_time)
+        self.balance = BalanceWatch(c)
+        self.support = SupportTracker(body, c.support_region_rate, c.support_position_tolerance,
+                                      c.support_angle_tolerance, controller)
         self.estimate = StateEstimate(c.state_timeout)
         self._loads: dict[str, HandLoad] = {}
         self._t: float | None = None
@@ -62,15 +68,11 @@ class MotionManager:
     def hand_load(self, hand: str) -> HandLoad | None:
         return self._loads.get(names.check_hand(hand))
 
-    def dcm_distance(self) -> float | None:
-        """Signed distance (m, > 0 inside) of the DCM to the support polygon of feet and palms in contact."""
-        return self.estimate.dcm_distance(list(self._loads))
-
     def _stable(self, need_stand_time: bool) -> tuple[MotionCode, str]:
         """The stable-stand condition of 3.2.1 on the last state estimate."""
         c, entered = self.config, self._behavior.entered_at
         stood = self._t - (entered if entered is not None else self._t) if need_stand_time else None
-        return self.estimate.stable(self._t, list(self._loads), c.stable_dcm_margin, c.stable_tilt_limit,
+        return self.estimate.stable(self._t, self.support, c.stable_dcm_margin, c.stable_tilt_limit,
                                     stood, c.min_stand_time)
 
     # ------------------------------------------------------------------ transitions
@@ -89,7 +91,7 @@ class MotionManager:
         if behavior != "multi_contact":
             self._loads.clear()
             self.safeguard.resume()      # a suspension never outlives the multi-contact it was for
-        self.fall_detector.reset()
+        self.balance.fall.reset()
         self._note(code, reason)
 
     def request_behavior(self, name) -> Reply:
@@ -218,21 +220,23 @@ class MotionManager:
                                             f"time went back by {-dt:.3f} s (sim reset?); ramps hold"))
             dt = 0.0
             self._behavior.entered_at = t
-            self.fall_detector.reset()
+            self.balance.reset()
             self.safeguard.clear_timers()
         self._t = t
         if self._behavior.entered_at is None:
             self._behavior.entered_at = t
         self.estimate.ingest(t, inputs)
         c, est = self.config, self.estimate
-        # fall detection: DCM out of the support region or the base tipping over
+        # fall detection: DCM out of the support region or the base tipping over; the CoM's report
         armed = self.behavior != "fall" and (self.locomotion.controller_active or c.fall_detection_in_joint_hold)
         if armed and est.fresh(est.t, t) and est.t == t:
-            reason = self.fall_detector.update(t, self.dcm_distance(), est.tilt)
+            moved, reason = self.balance.update(t, self.support, est)
+            if moved:
+                self._note(moved.code, moved.message)
             if reason:
                 self._enter("fall", MotionCode.FALL_DETECTED, f"{self.behavior} -> fall: {reason}")
         elif not armed:
-            self.fall_detector.reset()
+            self.balance.reset()
         if self.behavior == "multi_contact":
             self._tick_multi_contact(t, dt)
         if not self._auto_stand_done and t >= c.auto_stand_time:
@@ -240,7 +244,10 @@ class MotionManager:
                 self._auto_stand_done = True
             elif self.request_behavior("stand").success:
                 self._events.append(MotionEvent(MotionCode.AUTO_STAND, f"auto stand at t = {t:.3f} s"))
-        return self.output()
+        out = self.output()
+        if self.support.due(t):    # at most support_region_rate per s; recomputed only on a change
+            self.support.update(t, support_contacts(out), est.frames if est.fresh(est.t, t) else None)
+        return out
 
     def _tick_multi_contact(self, t: float, dt: float) -> None:
         c, est = self.config, self.estimate
@@ -279,16 +286,8 @@ class MotionManager:
         """The current outputs without advancing time."""
         c = self.config
         active = self.locomotion.controller_active
-        hands = {}
-        for h in HANDS:
-            load = self._loads.get(h)
-            w = load.weight if load else 0.0
-            hands[h] = HandSetpoint(
-                hand=h, in_contact=load is not None, phase=load.phase if load else "free",
-                normal_force=load.force if load else 0.0,
-                target_force=load.target_force if load else 0.0, weight=w,
-                task_weight=self.manipulation.hand_task_weight(
-                    w if load else 0.0, c.hand_task_weight_free, c.hand_task_weight_contact))
+        hands = {h: HandSetpoint.of(h, self._loads.get(h), lambda w: self.manipulation.hand_task_weight(
+            w, c.hand_task_weight_free, c.hand_task_weight_contact)) for h in HANDS}
         contacts = {}
         if active:
             contacts = {f: 1.0 for f in names.FEET}

@@ -13,15 +13,15 @@ from escher_core.motion.codes import MotionCode
 class MotionInputs:
     """What the caller computes from joint states, odometry and kinematics for one tick.
 
-    dcm: DCM (x, y[, z]) in the world, m. support_points: foot contact points (n, 2|3) in the
-    world, m. hand_points: palm contact-frame origins {hand: (x, y[, z])}, m. hand_speeds: linear
-    speed of each palm frame in the world {hand: m/s}. base_orientation: pelvis quaternion x y z w.
-    Missing or non-finite values count as unknown.
+    dcm: DCM (x, y[, z]) in the world, m. com: CoM (x, y[, z]) in the world, m. contact_frames:
+    {contact: (position (3,), rotation (3, 3))} of every contact frame (soles, palms) in the world,
+    m (z: the contact normal). hand_speeds: linear speed of each palm frame in the world {hand:
+    m/s}. base_orientation: pelvis quaternion x y z w. Missing or non-finite values count as unknown.
     """
 
     dcm: object = None
-    support_points: object = None
-    hand_points: dict | None = None
+    com: object = None
+    contact_frames: dict | None = None
     hand_speeds: dict | None = None
     base_orientation: object = None
 
@@ -38,6 +38,13 @@ class HandSetpoint:
     target_force: float
     weight: float
     task_weight: float
+
+    @classmethod
+    def of(cls, hand: str, load, task_weight) -> "HandSetpoint":
+        """The setpoint of `hand` from its HandLoad (None: free); task_weight(w) is its task scale."""
+        if load is None:
+            return cls(hand, False, "free", 0.0, 0.0, 0.0, task_weight(0.0))
+        return cls(hand, True, load.phase, load.force, load.target_force, load.weight, task_weight(load.weight))
 
     @property
     def force(self) -> tuple[float, float, float]:

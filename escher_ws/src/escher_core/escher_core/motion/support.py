@@ -1,63 +1,16 @@
-"""Support polygon and base tilt for fall detection and the stable-stand check (the DCM: escher_core.dcm).
+"""Polygons, base tilt, fall detection and the CoM report of the motion manager (the DCM:
+escher_core.dcm; the support region they are checked against: escher_core.motion.region).
 
-Everything is in the world frame, m and rad. The support polygon is the convex hull of the contact
-points' ground projections (feet corners, plus the palms in contact during multi-contact).
+Everything is in the world frame, m and rad.
 """
 from __future__ import annotations
 
 import math
 
-import numpy as np
+from escher_core.motion.codes import MotionCode, MotionEvent
+from escher_core.support.polygon import ConvexPolygon, convex_hull, signed_distance
 
-
-def convex_hull(points) -> np.ndarray:
-    """Convex hull (k, 2), counter-clockwise, of (n, 2) points (Andrew's monotone chain)."""
-    pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    if not np.all(np.isfinite(pts)):
-        raise ValueError("support points must be finite")
-    uniq = sorted(set(map(tuple, pts.tolist())))
-    if len(uniq) < 3:
-        return np.array(uniq, dtype=float).reshape(-1, 2)
-
-    def turn(o, a, b):
-        """Orientation of the 2-D triangle o, a, b (> 0 counter-clockwise): the hull's predicate."""
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-    lower, upper = [], []
-    for p in uniq:
-        while len(lower) >= 2 and turn(lower[-2], lower[-1], p) <= 0:
-            lower.pop()
-        lower.append(p)
-    for p in reversed(uniq):
-        while len(upper) >= 2 and turn(upper[-2], upper[-1], p) <= 0:
-            upper.pop()
-        upper.append(p)
-    return np.array(lower[:-1] + upper[:-1], dtype=float)
-
-
-def _segment_distance(p, a, b) -> float:
-    ab = b - a
-    den = float(ab @ ab)
-    s = 0.0 if den == 0.0 else min(max(float((p - a) @ ab) / den, 0.0), 1.0)
-    return float(np.linalg.norm(p - (a + s * ab)))
-
-
-def signed_distance(point, hull) -> float:
-    """Distance (m) of a 2-D point to a CCW convex polygon: > 0 inside, < 0 outside."""
-    p = np.asarray(point, dtype=float).reshape(2)
-    h = np.asarray(hull, dtype=float).reshape(-1, 2)
-    if h.shape[0] == 0:
-        raise ValueError("empty support polygon")
-    if h.shape[0] < 3:
-        return -min(_segment_distance(p, h[i], h[(i + 1) % len(h)]) for i in range(len(h)))
-    inside = True
-    for i in range(len(h)):
-        a, b = h[i], h[(i + 1) % len(h)]
-        if (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]) < 0:
-            inside = False
-            break
-    d = min(_segment_distance(p, h[i], h[(i + 1) % len(h)]) for i in range(len(h)))
-    return d if inside else -d
+__all__ = ["BalanceWatch", "ComWatch", "ConvexPolygon", "FallDetector", "convex_hull", "signed_distance", "tilt_angle"]
 
 
 def tilt_angle(quaternion_xyzw) -> float:
@@ -71,7 +24,7 @@ def tilt_angle(quaternion_xyzw) -> float:
 
 
 class FallDetector:
-    """Fall when the DCM leaves the support polygon by more than `margin` m, or the base tilts past
+    """Fall when the DCM leaves the support region by more than `margin` m, or the base tilts past
     `tilt_limit` rad, for at least `debounce_time` s."""
 
     def __init__(self, margin: float, tilt_limit: float, debounce_time: float = 0.0):
@@ -87,8 +40,10 @@ class FallDetector:
         """The fall condition now (reason) or None."""
         if tilt is not None and tilt > self.tilt_limit:
             return f"base tilt {tilt:.3f} rad > limit {self.tilt_limit:.3f} rad"
+        if dcm_distance == -math.inf:
+            return "the contacts hold no static equilibrium (empty support region)"
         if dcm_distance is not None and dcm_distance < -self.margin:
-            return (f"DCM {-dcm_distance:.3f} m outside the support polygon "
+            return (f"DCM {-dcm_distance:.3f} m outside the support region "
                     f"(margin {self.margin:.3f} m)")
         return None
 
@@ -103,3 +58,48 @@ class FallDetector:
         if t - self._since + 1e-12 >= self.debounce_time:
             return f"fall detected: {reason}"
         return None
+
+
+class ComWatch:
+    """Reports the CoM's ground projection leaving the support region by more than `margin` m
+    (once per excursion, on the tick it is seen: no debounce) and coming back inside it."""
+
+    def __init__(self, margin: float):
+        self.margin = float(margin)
+        self.outside = False
+
+    def reset(self) -> None:
+        self.outside = False
+
+    def update(self, distance: float | None) -> MotionEvent | None:
+        """Feed the CoM's signed distance (m, > 0 inside; None unknown); the event of a change."""
+        if distance is None:
+            return None
+        if not self.outside and distance < -self.margin:
+            self.outside = True
+            where = ("the contacts hold no static equilibrium" if distance == -math.inf else
+                     f"{-distance:.3f} m outside the support region (margin {self.margin:.3f} m)")
+            return MotionEvent(MotionCode.COM_OUTSIDE_SUPPORT,
+                               f"CoM ground projection {where}: it cannot be held there statically")
+        if self.outside and distance >= 0.0:
+            self.outside = False
+            return MotionEvent(MotionCode.COM_INSIDE_SUPPORT, "CoM ground projection back inside the support region")
+        return None
+
+
+class BalanceWatch:
+    """Fall detection (the DCM) and the CoM report of each fresh state estimate, both against the
+    support region (a SupportTracker), with the margins of the motion manager's parameters."""
+
+    def __init__(self, config):
+        self.fall = FallDetector(config.fall_dcm_margin, config.fall_tilt_limit, config.fall_debounce_time)
+        self.com = ComWatch(config.com_outside_margin)
+
+    def reset(self) -> None:
+        self.fall.reset()
+        self.com.reset()
+
+    def update(self, t: float, region, estimate) -> tuple[MotionEvent | None, str | None]:
+        """(the CoM's event or None, the fall reason or None) of the estimate at sim time t (s)."""
+        return (self.com.update(region.distance(estimate.com)),
+                self.fall.update(t, region.distance(estimate.dcm), estimate.tilt))

@@ -20,6 +20,7 @@ from functools import lru_cache
 import numpy as np
 
 from escher_core.model.names import CONTACT_FRAMES, foot, hand
+from escher_core.support.body import SupportBody
 from escher_core.support.contacts import SupportContact
 
 HAND_POSITION = (0.4, 0.4, 1.2)     # m, r_E of thesis 5.5
@@ -41,11 +42,11 @@ def escher_geometry() -> dict:
     model.update_kinematics(q, np.zeros(model.nv))
     sole = model.frame_placement(CONTACT_FRAMES[foot("left")])[0] - \
         model.frame_placement(CONTACT_FRAMES[foot("right")])[0]
-    half = {c: tuple(float(v) for v in np.abs(model.contacts[c].points[:, :2]).max(axis=0))
-            for c in (foot("left"), THESIS_HAND)}
+    body = SupportBody.from_model(model)
     friction = ControllerConfig.from_yaml().friction
-    return {"foot_half_extents": half[foot("left")], "palm_half_extents": half[THESIS_HAND],
-            "sole_spacing": float(abs(sole[1])), "mass": float(model.mass),
+    return {"foot_half_extents": body.half_extents[foot("left")],
+            "palm_half_extents": body.half_extents[THESIS_HAND],
+            "sole_spacing": float(abs(sole[1])), "mass": body.mass,
             "foot_mu": float(getattr(friction, foot("left")))}
 
 

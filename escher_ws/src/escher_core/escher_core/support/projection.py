@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from escher_core.support.contacts import SupportContact
-from escher_core.support.equilibrium import EquilibriumLP
+from escher_core.support.equilibrium import GRAVITY, EquilibriumLP
 from escher_core.support.polygon import polygon_area
 
 METHOD = "iterative projection (Bretl and Lall 2008), HiGHS LP per direction"
@@ -143,12 +143,13 @@ def project_lp(lp: EquilibriumLP, rel_tol: float = REL_TOL, max_lp: int = 400) -
 
 
 def support_region(contacts: Sequence[SupportContact], mass: float, pyramid: str = "inner",
-                   rel_tol: float = REL_TOL) -> SupportRegion:
+                   rel_tol: float = REL_TOL, gravity: float = GRAVITY) -> SupportRegion:
     """The static-equilibrium CoM region of `contacts` for a robot of `mass` kg.
 
     pyramid: "inner" (the controller's friction pyramid) or "outer" (|f_x|, |f_y| <= mu f_n).
-    rel_tol: area tolerance, relative (the true area is within [area, area * (1 + rel_tol)])."""
+    rel_tol: area tolerance, relative (the true area is within [area, area * (1 + rel_tol)]).
+    gravity: m/s^2 along -z of the world."""
     t0 = time.perf_counter()
-    region = project_lp(EquilibriumLP(contacts, mass, pyramid), rel_tol)
+    region = project_lp(EquilibriumLP(contacts, mass, pyramid, gravity), rel_tol)
     region.solve_time_ms = 1e3 * (time.perf_counter() - t0)
     return region
