@@ -2,6 +2,9 @@
 
     .venv/bin/python tools/bench_support_region.py [--runs 500] [--friction inner|outer]
 
+Then the motion manager's part: a region check that recomputes, one that finds nothing changed,
+and one signed distance (what each tick pays).
+
 Builds ESCHER's Fig. 5.14 stance (escher_core.support.cases: both soles from the URDF, the left
 palm pad on a wall at (0.4, 0.4, 1.2) m, mu 0.5, 150 N) and times support_region() end to end
 (LP build + iterative projection) over many runs, with the hand's mu varied a little each run so
@@ -58,7 +61,35 @@ def main() -> int:
     print(f"  LPs per region: median {int(np.median(lps))}, max {max(lps)}")
     print(f"  LP build median {np.median(build):.3f} ms; one warm LP (next direction) median "
           f"{np.median(warm[1:]):.4f} ms")
+    live(args.runs)
     return 0
+
+
+def live(runs: int) -> None:
+    """The motion manager's share (escher_core.motion.region): a check that recomputes (the hand's
+    mu changed), a check that finds nothing changed, one signed distance (twice per tick)."""
+    from escher_core.motion.region import SupportTracker, controller_defaults
+    contacts = fig_5_14_contacts(hand_mu=0.5)
+    frames = {c.name: (c.position, c.rotation) for c in contacts}
+    support = {c.name: c.max_normal_force for c in contacts}
+    tracker = SupportTracker(controller=controller_defaults())
+    rng = np.random.default_rng(1)
+    changed, same, dist, t = [], [], [], 0.0
+    for k in range(runs + 20):
+        tracker.set_controller_parameter("friction." + contacts[-1].name, float(rng.uniform(0.2, 0.8)))
+        for samples in (changed, same):
+            t += tracker.period
+            c0 = time.thread_time()
+            tracker.update(t, support, frames)
+            if k >= 20:
+                samples.append((time.thread_time() - c0) * 1e3)
+        p = rng.uniform(-0.2, 0.3, 2)
+        c0 = time.perf_counter()
+        tracker.distance(p)
+        dist.append((time.perf_counter() - c0) * 1e6)
+    print(f"motion manager (escher_core.motion.region), CPU medians: a check that recomputes "
+          f"{np.median(changed):.3f} ms, one that finds no change {1e3 * np.median(same):.1f} us; "
+          f"signed distance of a point {np.median(dist[20:]):.1f} us (wall), {len(tracker.polygon.vertices)} vertices")
 
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ from escher_core.support.body import escher_body
 from escher_core.support.polygon import polygon_area
 from tests.core.motion.support import FRAMES, drive, inputs, new_manager, ok
 
-FEET = {"left_foot": None, "right_foot": None}
+FEET = {"left_foot": (None, None), "right_foot": (None, None)}   # (own normal-force limit, own mu)
 
 
 def tracker(**controller) -> SupportTracker:
@@ -35,22 +35,22 @@ def test_two_feet_give_their_support_polygon_and_one_foot_its_sole():
     assert tr.region.area_m2 == pytest.approx(0.22 * 0.32, rel=0.01)
     assert tr.distance((0.03, 0.0)) == pytest.approx(0.11, abs=1e-3)        # to the toes and heels
     assert tr.distance((0.19, 0.0)) == pytest.approx(-0.05, abs=1e-3)
-    one = computed(tracker(), {"left_foot": None})                           # single support
+    one = computed(tracker(), {"left_foot": (None, None)})                           # single support
     assert one.region.area_m2 == pytest.approx(0.22 * 0.12, rel=0.01)
     assert one.distance((0.03, 0.10)) == pytest.approx(0.06, abs=1e-3)
     assert one.distance((0.03, 0.0)) == pytest.approx(-0.04, abs=1e-3)       # the other sole's side
 
 
 def test_the_hand_widens_the_region_with_its_friction_and_force_limit():
-    hand15 = {**FEET, "right_hand": 15.0}
+    hand15 = {**FEET, "right_hand": (15.0, None)}
     feet = computed(tracker(), FEET).region.area_m2
     a = {mu: computed(tracker(friction__right_hand=mu), hand15).region.area_m2 for mu in (0.0, 0.2, 0.5)}
     assert feet * 1.01 < a[0.0] < a[0.2] < a[0.5]
     assert a[0.5] < feet * 1.15                                  # a 15 N hand adds little
-    a50 = computed(tracker(), {**FEET, "right_hand": 50.0}).region.area_m2
+    a50 = computed(tracker(), {**FEET, "right_hand": (50.0, None)}).region.area_m2
     assert a50 > a[0.2] * 1.05
     # the controller's cap on sum(rho), 20 N at mu 0.2, is a normal force of 20 / sqrt(1.04) N
-    capped = computed(tracker(limits__hand_max_force=20.0), {**FEET, "right_hand": 50.0}).region
+    capped = computed(tracker(limits__hand_max_force=20.0), {**FEET, "right_hand": (50.0, None)}).region
     body, mu = escher_body(), controller_defaults()
     direct = support_region([SupportContact(c, p, r, body.half_extents[c], mu[f"friction.{c}"],
                                             20.0 / math.sqrt(1.04) if c == "right_hand" else
@@ -61,23 +61,23 @@ def test_the_hand_widens_the_region_with_its_friction_and_force_limit():
 
 
 def test_recomputed_only_on_a_change_and_at_most_at_the_rate():
-    tr = computed(tracker(), {**FEET, "right_hand": 15.0})
+    tr = computed(tracker(), {**FEET, "right_hand": (15.0, None)})
     v, area = tr.version, tr.region.area_m2
     assert not tr.due(0.019) and tr.due(0.020)                   # 50 Hz
-    assert not tr.update(0.02, {**FEET, "right_hand": 15.0}, FRAMES)
+    assert not tr.update(0.02, {**FEET, "right_hand": (15.0, None)}, FRAMES)
     assert tr.set_controller_parameter("friction.left_hand", 0.9)           # not a support contact
-    assert not tr.update(0.04, {**FEET, "right_hand": 15.0}, FRAMES)
+    assert not tr.update(0.04, {**FEET, "right_hand": (15.0, None)}, FRAMES)
     assert tr.set_controller_parameter("friction.right_hand", 0.5)          # what the estimator writes
-    assert tr.update(0.06, {**FEET, "right_hand": 15.0}, FRAMES) and tr.version == v + 1
+    assert tr.update(0.06, {**FEET, "right_hand": (15.0, None)}, FRAMES) and tr.version == v + 1
     assert tr.region.area_m2 > area * 1.01 and tr.t == 0.06
     # a frame that moved less than the tolerance (5 mm) changes nothing; 2 cm moves the region
     d0 = tr.distance((0.03, 0.0))
-    assert not tr.update(0.08, {**FEET, "right_hand": 15.0}, {c: (p + 0.002, r) for c, (p, r) in FRAMES.items()})
+    assert not tr.update(0.08, {**FEET, "right_hand": (15.0, None)}, {c: (p + 0.002, r) for c, (p, r) in FRAMES.items()})
     shifted = {c: (p + np.array([0.02, 0.0, 0.0]), r) for c, (p, r) in FRAMES.items()}
-    assert tr.update(0.10, {**FEET, "right_hand": 15.0}, shifted)
+    assert tr.update(0.10, {**FEET, "right_hand": (15.0, None)}, shifted)
     assert tr.distance((0.05, 0.0)) == pytest.approx(d0, abs=1e-4)
     # one foot lifted: a new region at the next check
-    assert tr.update(0.12, {"left_foot": None}, shifted) and tr.region.area_m2 == pytest.approx(0.0264, rel=0.01)
+    assert tr.update(0.12, {"left_foot": (None, None)}, shifted) and tr.region.area_m2 == pytest.approx(0.0264, rel=0.01)
     assert tr.due(0.05)                                          # sim time went back: a check is due
 
 
@@ -94,7 +94,7 @@ def test_bad_controller_values_are_refused_and_change_nothing():
 
 
 def test_no_static_equilibrium_no_contacts_and_no_frames():
-    tr = computed(tracker(), {"right_hand": 15.0})             # a palm alone cannot hold 77 kg
+    tr = computed(tracker(), {"right_hand": (15.0, None)})             # a palm alone cannot hold 77 kg
     assert tr.region.status == "infeasible" and tr.distance((0.45, -0.25)) == -math.inf
     assert computed(tracker(), {}).distance((0.0, 0.0)) == -math.inf
     tr = tracker()
@@ -107,8 +107,15 @@ def test_the_support_contacts_follow_the_behavior_and_the_hand_loads():
     assert support_contacts(mm.output()) == FEET                 # joint hold: the feet hold the robot
     mm, clock = drive("multi_contact")
     clock.run(0.1)
-    assert support_contacts(mm.output()) == {**FEET, "right_hand": 15.0}
+    assert support_contacts(mm.output()) == {**FEET, "right_hand": (15.0, None)}
     area = mm.support.region.area_m2
+    ok(mm.suspend_slip_safeguard(True, by="a friction probe"))   # the hand is slid on purpose: no friction
+    clock.run(0.03)
+    assert support_contacts(mm.output())["right_hand"] == (15.0, 0.0)
+    assert mm.support.region.area_m2 == pytest.approx(
+        computed(tracker(friction__right_hand=0.0), {**FEET, "right_hand": (15.0, None)}).region.area_m2, rel=1e-3)
+    assert mm.support.region.area_m2 < area
+    ok(mm.suspend_slip_safeguard(False))
     ok(mm.set_contact("right_hand", True, 40.0))              # a new target is a new limit
     clock.run(0.03)
     assert mm.support.region.area_m2 > area * 1.05

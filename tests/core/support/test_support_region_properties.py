@@ -1,9 +1,12 @@
 """Properties of the exact support region: monotone in mu and in the hand's force limit, feet only
 = the feet's support polygon, empty when no static equilibrium exists, clear errors."""
+import math
+
 import numpy as np
 import pytest
 
 from escher_core.support import SupportContact, support_region
+from escher_core.support.body import escher_body
 from escher_core.support.contacts import normal_only
 from escher_core.support.polygon import convex_hull, polygon_area, signed_distance
 
@@ -120,3 +123,21 @@ def test_clip_halfplane_and_minkowski_sum():
     assert len(clip_halfplane(square, (1.0, 0.0), 2.0)) == 0
     # square + segment of length 0.5 along x: area 1.5
     assert polygon_area(minkowski_sum(square, [[0, 0], [0.5, 0]])) == pytest.approx(1.5)
+
+
+def test_a_recorded_standing_state_where_the_warm_started_simplex_stalls():
+    # the soles of the demo's robot at t = 12.92 s (joint states + odometry of a recording): the
+    # warm-started primal simplex returned "Unknown" on a direction along the soles' long edges;
+    # a cold restart of that LP solves it
+    left = ([0.02998700074858236, 0.1000096990834502, -7.94647224575118e-06],
+            [[0.9999999999787085, -6.5255705486595966e-06, -8.309688935841714e-09],
+             [6.525570548874702e-06, 0.999999999978708, 2.5827025016030014e-08],
+             [8.309520349580879e-09, -2.5827079240883788e-08, 0.9999999999999996]])
+    right = ([0.029988056012420734, -0.09999003254486485, -7.945358098157551e-06],
+             [[0.999999999984531, -5.56217757092817e-06, -9.075603522207661e-09],
+              [5.562177571030334e-06, 0.9999999999845312, 1.1226044738764374e-08],
+              [9.075540929881498e-09, -1.122609521661544e-08, 0.9999999999999997]])
+    contacts = [SupportContact(name, p, r, (0.11, 0.06), 0.8, 2000.0 / math.sqrt(1.64))
+                for name, (p, r) in (("left_foot", left), ("right_foot", right))]
+    region = support_region(contacts, escher_body().mass)      # the URDF's 77 kg, to the last bit
+    assert region.status == "ok" and region.area_m2 == pytest.approx(0.22 * 0.32, rel=1e-3)

@@ -7,10 +7,9 @@ from __future__ import annotations
 from escher_interfaces.msg import FrictionEstimate, MotionState
 from escher_interfaces.srv import EstimateFriction, SetBehavior, SetContact
 from geometry_msgs.msg import PolygonStamped, WrenchStamped
-from rcl_interfaces.msg import ParameterEvent
+from nav_msgs.msg import Odometry
 from rcl_interfaces.srv import GetParameters
-from rclpy.parameter import parameter_value_to_python
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_parameter_events
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
@@ -44,9 +43,6 @@ class GraphClient(Session):
         self.posture_pub = self.node.create_publisher(JointState, topics.POSTURE_TARGET, 10)
         self.support_regions: list[tuple[float, float]] = []   # (stamp s, area m^2) of each published region
         self.node.create_subscription(PolygonStamped, topics.SUPPORT_REGION, self._on_region, LATCHED)
-        self.parameter_changes: list[tuple[float, str, str, object]] = []   # (stamp s, node, name, value)
-        self.node.create_subscription(ParameterEvent, topics.PARAMETER_EVENTS, self._on_parameters,
-                                      qos_profile_parameter_events)
 
     def _on_state(self, msg: MotionState) -> None:
         self.motion_state = msg
@@ -59,15 +55,25 @@ class GraphClient(Session):
         area = polygon_area([(p.x, p.y) for p in msg.polygon.points])
         self.support_regions.append((messages.stamp_seconds(msg), area))
 
-    def _on_parameters(self, msg: ParameterEvent) -> None:
-        for p in msg.changed_parameters:
-            self.parameter_changes.append((messages.time_seconds(msg.stamp), msg.node.rsplit("/", 1)[-1], p.name,
-                                           parameter_value_to_python(p.value)))
+    def support_area(self) -> float | None:
+        """m^2 of the last support region the motion manager published."""
+        return self.support_regions[-1][1] if self.support_regions else None
 
-    def support_area(self, before: float | None = None) -> float | None:
-        """m^2 of the last support region published (stamped before `before` s, when given)."""
-        areas = [a for t, a in self.support_regions if before is None or t < before]
-        return areas[-1] if areas else None
+    def robot_state(self, order: messages.JointOrder, timeout: float = 30.0):
+        """(q, v) of one joint state and the odometry before it (what the nodes see), in
+        Pinocchio's convention (escher_core.messages.robot_state)."""
+        got: dict = {}
+        subs = [self.node.create_subscription(Odometry, topics.ODOMETRY, lambda m: got.__setitem__("odom", m), 10),
+                self.node.create_subscription(JointState, topics.JOINT_STATES,
+                                              lambda m: got.__setitem__("joints", m) if "odom" in got else None, 10)]
+        try:
+            if not self.spin_until(lambda: "joints" in got, timeout):
+                raise GraphError(f"no {topics.JOINT_STATES} and {topics.ODOMETRY} within {timeout} s")
+            q, v, _ = messages.robot_state(got["odom"], got["joints"], order)
+            return q, v
+        finally:
+            for sub in subs:
+                self.node.destroy_subscription(sub)
 
     def _on_clock(self, msg: Clock) -> None:
         self.sim_time = messages.time_seconds(msg.clock)

@@ -3,8 +3,9 @@
 Launch the graph, Stand Prep -> Stand -> Stand Manipulate, the right palm to the box top,
 Multi-Contact loaded to F_N,d, estimate mu_s (Algorithm 1 from the ankle sensors), widen the
 controller's friction cone with it, leave the contact, stop. Prints one JSON object with --json;
-support_area_before_m2 / _after_m2 are the motion manager's published support region just before
-the estimator wrote the controller's friction.<hand> and 0.5 s of sim time after the estimate.
+support_area_before_m2 / _after_m2: the static-equilibrium region of the stance after the estimate
+at the hand's mu before and after it (only mu differs: `support_areas`), beside the regions the
+motion manager published before the estimate and after it.
 """
 from __future__ import annotations
 
@@ -18,7 +19,7 @@ from pathlib import Path
 from escher_bringup.commands.estimate import add_estimate_arguments, estimate_request, print_progress
 from escher_bringup.commands.launch import graph_nodes
 from escher_bringup.commands.validate import finite_positive
-from escher_core import paths, topics
+from escher_core import messages, paths, topics
 from escher_core.friction.plot import plot_run, record_of
 from escher_core.model import names
 
@@ -38,6 +39,31 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--plot", metavar="PNG", default=str(paths.repo_root() / "build" / "demo" / "estimate.png"),
                    help="plot of F_T, F_N and mu over time (default build/demo/estimate.png)")
     p.set_defaults(func=run)
+
+
+def support_areas(client, hand: str, normal_force: float, mu_before: float, mu_after: float,
+                  published_before: float | None) -> dict:
+    """The static-equilibrium region (m^2) of the robot's stance now (both feet, `hand` loaded to
+    normal_force) at the hand's mu before and after the estimate: the motion manager's own code
+    (escher_core.motion.region) on the state the nodes see, so that only mu differs; beside it the
+    regions the motion manager published before the estimate and now (the hand slid in between)."""
+    from escher_core.motion.kinematics import MotionKinematics
+    from escher_core.motion.region import SupportTracker, controller_parameter_names
+    from escher_core.support.body import SupportBody
+
+    kinematics = MotionKinematics()
+    frames = kinematics.inputs(*client.robot_state(messages.JointOrder(kinematics.joint_names))).contact_frames
+    controller = {n: client.get_parameter(topics.MOMENTUM_CONTROLLER, n) for n in controller_parameter_names()}
+    tracker = SupportTracker(SupportBody.from_model(kinematics.model), controller=controller)
+    support = {**{f: (None, None) for f in names.FEET}, hand: (float(normal_force), None)}
+    areas = {}
+    for t, key, mu in ((0.0, "support_area_before_m2", mu_before), (1.0, "support_area_after_m2", mu_after)):
+        tracker.set_controller_parameter(f"friction.{hand}", mu)
+        tracker.update(t, support, frames)
+        areas[key] = tracker.region.area_m2 if tracker.region is not None else None
+    areas["support_area_published_before_m2"] = published_before
+    areas["support_area_published_after_m2"] = client.support_area()
+    return areas
 
 
 def run(args: argparse.Namespace) -> int:
@@ -75,17 +101,17 @@ def run(args: argparse.Namespace) -> int:
             say(f"multi-contact: loading {hand} to {args.normal_force} N")
             client.wait_sim(2.5)
             mu_before = client.get_parameter(topics.MOMENTUM_CONTROLLER, friction)
+            published_before = client.support_area()
             say(f"estimating (controller {friction} = {mu_before})")
             response = client.estimate(estimate_request(args), on_progress=print_progress)
             print(file=sys.stderr)
             say(response.message)
             mu_after = client.get_parameter(topics.MOMENTUM_CONTROLLER, friction)
             client.wait_sim(0.5)       # the motion manager's region follows the new mu at its next check
-            written = [t for t, node, name, _ in client.parameter_changes
-                       if node == topics.MOMENTUM_CONTROLLER and name == friction]
-            area_before = client.support_area(before=written[-1] if written else None)
-            area_after = client.support_area()
-            say(f"support region {area_before} m^2 -> {area_after} m^2")
+            areas = support_areas(client, hand, args.normal_force, mu_before, mu_after, published_before)
+            say(f"support region: {areas['support_area_before_m2']:.4f} m^2 at mu {mu_before} -> "
+                f"{areas['support_area_after_m2']:.4f} m^2 at mu {mu_after:.4f} (published: "
+                f"{areas['support_area_published_before_m2']} -> {areas['support_area_published_after_m2']})")
             records = [record_of(m) for m in client.progress]
             if records and args.plot:
                 t0 = client.progress[0].start_time
@@ -108,8 +134,7 @@ def run(args: argparse.Namespace) -> int:
         "error_percent": 100.0 * (mu - args.mu_s) / args.mu_s if math.isfinite(mu) else math.nan,
         "f_t_max": float(response.f_t_max), "f_n_at_max": float(response.f_n_at_max),
         "duration_s": float(response.duration), "controller_mu_before": mu_before,
-        "controller_mu_after": mu_after, "support_area_before_m2": area_before,
-        "support_area_after_m2": area_after, "normal_force": args.normal_force, "step": args.step,
+        "controller_mu_after": mu_after, **areas, "normal_force": args.normal_force, "step": args.step,
         "fine_step": args.fine_step,
         "fell": fell, "wall_time_s": time.monotonic() - wall0, "message": response.message,
         "plot": args.plot, "bag": args.record,

@@ -5,8 +5,9 @@ force limits, recomputed only when one of them changes. No rclpy.
 It is fed with
 - the controller's parameters friction.<contact>, limits.hand_max_force and limits.foot_max_force
   (`set_controller_parameter`; the controller's definition-file defaults until then);
-- at each check, the support contacts {contact: its own largest normal force (N) or None}
-  (`support_contacts`: a hand is loaded to its normal-force target and no further);
+- at each check, the support contacts {contact: (its own largest normal force N or None, its mu
+  or None for the controller's)} (`support_contacts`: a hand is loaded to its normal-force target
+  and no further, and counts as frictionless while a friction probe slides it);
 - the contact frames of the state estimate {contact: (position (3,), rotation (3, 3))}, world, m.
 
 A check runs at most `rate` times per s of sim time (never per tick); it recomputes when the set,
@@ -45,23 +46,25 @@ def controller_defaults() -> dict[str, float]:
     return {name: float(flat[name]) for name in controller_parameter_names()}
 
 
-def support_contacts(out: MotionOutput) -> dict[str, float | None]:
-    """The contacts holding the robot, each with its own largest normal force (N; None: only the
-    controller's limit): the controller's contact set (loading weight > 0) without deloading hands,
-    a loaded hand at most at its normal-force target; in joint hold the feet; none after a fall."""
+def support_contacts(out: MotionOutput) -> dict[str, tuple[float | None, float | None]]:
+    """The contacts holding the robot, each with (its own largest normal force N, None: only the
+    controller's limit; its mu, None: the controller's): the controller's contact set (loading
+    weight > 0) without deloading hands, a loaded hand at most at its normal-force target and
+    frictionless (mu 0) while the slip safeguard is suspended (a friction probe slides it on
+    purpose, with the controller's mu raised to let it); in joint hold the feet; none after a fall."""
     if out.behavior == "fall":
         return {}
     if not out.controller_active:
-        return {f: None for f in FEET}
+        return {f: (None, None) for f in FEET}
     support = {}
     for name, weight in out.contacts.items():
         hand = out.hands.get(name)
         if weight <= 0.0:
             continue
         if hand is None:
-            support[name] = None
+            support[name] = (None, None)
         elif hand.phase not in (DELOADING, RELEASED) and hand.target_force > 0.0:
-            support[name] = float(hand.target_force)
+            support[name] = (float(hand.target_force), 0.0 if out.slip_safeguard_suspended else None)
     return support
 
 
@@ -123,7 +126,7 @@ class SupportTracker:
     def update(self, t: float, support: dict, frames: dict | None) -> bool:
         """A check at sim time t (call it when due(t)); True when the region changed."""
         self._next_check = t + self.period
-        key = tuple((c, support[c], self.mu[c], self.max_force[c]) for c in sorted(support))
+        key = tuple((c, *support[c], self.mu[c], self.max_force[c]) for c in sorted(support))
         if support and (frames is None or any(c not in frames for c in support)):
             return False                       # no contact frames yet: keep what there is
         if key == self._key and not self._moved(support, frames):
@@ -136,12 +139,20 @@ class SupportTracker:
             self.message = "no support contacts"
             return True
         try:
-            contacts = [SupportContact(c, p, r, self.body.half_extents[c], self.mu[c], self._normal_limit(c, support[c]))
-                        for c, (p, r) in self._frames.items()]
+            contacts = []
+            for c, (p, r) in self._frames.items():
+                own_force, own_mu = support[c]
+                mu = self.mu[c] if own_mu is None else own_mu
+                contacts.append(SupportContact(c, p, r, self.body.half_extents[c], mu,
+                                               self._normal_limit(c, mu, own_force)))
         except ValueError as err:
             self.message = f"no support region: {err}"
             return True
-        self.region = support_region(contacts, self.body.mass, "inner", gravity=self.body.gravity)
+        try:
+            self.region = support_region(contacts, self.body.mass, "inner", gravity=self.body.gravity)
+        except RuntimeError as err:        # the LP solver gave up: no region, tried again next check
+            self._key, self.message = None, f"no support region: {err}"
+            return True
         self.height = min(float(p[2]) for p, _ in self._frames.values())
         if self.region.feasible:
             self.polygon = ConvexPolygon(self.region.vertices)
@@ -149,9 +160,9 @@ class SupportTracker:
                                                f"{', '.join(sorted(support))}")
         return True
 
-    def _normal_limit(self, contact: str, own: float | None) -> float:
+    def _normal_limit(self, contact: str, mu: float, own: float | None) -> float:
         """N: the controller's cap on sum(rho) as a normal force, and the contact's own limit."""
-        cap = self.max_force[contact] / math.sqrt(1.0 + self.mu[contact] ** 2)
+        cap = self.max_force[contact] / math.sqrt(1.0 + mu ** 2)
         return cap if own is None else min(cap, own)
 
     def _moved(self, support: dict, frames: dict) -> bool:

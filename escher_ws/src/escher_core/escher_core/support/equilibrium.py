@@ -24,6 +24,8 @@ from escher_core.contact.pyramid import PYRAMIDS, contact_wrench_matrix, world_b
 from escher_core.support.contacts import SupportContact, check_contacts, check_mass
 
 GRAVITY = 9.81          # m/s^2, the controller's and the simulator's
+_DEFINITE = (highspy.HighsModelStatus.kOptimal, highspy.HighsModelStatus.kInfeasible,
+             highspy.HighsModelStatus.kUnbounded, highspy.HighsModelStatus.kUnboundedOrInfeasible)
 
 
 def _highs() -> highspy.Highs:
@@ -112,6 +114,13 @@ class EquilibriumLP:
         h.run()
         self.n_lp += 1
         status = h.getModelStatus()
+        if status not in _DEFINITE:
+            # the warm-started primal simplex can stall on a degenerate LP (a direction almost along
+            # an edge of two flat feet: status Unknown, seen on recorded standing states): cold start
+            h.clearSolver()
+            h.run()
+            self.n_lp += 1
+            status = h.getModelStatus()
         if status == highspy.HighsModelStatus.kOptimal:
             c = np.asarray(h.getSolution().col_value[-2:], dtype=float)
             return self.OPTIMAL, c + self.reference[:2]
