@@ -71,7 +71,7 @@ def live(runs: int) -> None:
     from escher_core.motion.region import SupportTracker, controller_defaults
     contacts = fig_5_14_contacts(hand_mu=0.5)
     frames = {c.name: (c.position, c.rotation) for c in contacts}
-    support = {c.name: c.max_normal_force for c in contacts}
+    support = {c.name: (c.max_normal_force, None) for c in contacts}   # (own normal-force limit N, own mu)
     tracker = SupportTracker(controller=controller_defaults())
     rng = np.random.default_rng(1)
     changed, same, dist, t = [], [], [], 0.0

@@ -42,7 +42,7 @@ def controller_parameter_names() -> tuple[str, ...]:
 def controller_defaults() -> dict[str, float]:
     """Their defaults, from the controller's parameter file (config/momentum_controller.yaml)."""
     from escher_core.control.config import ControllerConfig
-    flat = ControllerConfig.from_yaml().flat()
+    flat = ControllerConfig.load().flat()
     return {name: float(flat[name]) for name in controller_parameter_names()}
 
 

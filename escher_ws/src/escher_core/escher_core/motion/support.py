@@ -1,5 +1,6 @@
-"""Polygons, base tilt, fall detection and the CoM report of the motion manager (the DCM:
-escher_core.dcm; the support region they are checked against: escher_core.motion.region).
+"""Fall detection, the stable-stand check and the CoM report of the motion manager (the DCM:
+escher_core.dcm; the base tilt: escher_core.rotations.tilt_angle; the support region they are
+checked against: escher_core.motion.region).
 
 Everything is in the world frame, m and rad.
 """
@@ -10,17 +11,7 @@ import math
 from escher_core.motion.codes import MotionCode, MotionEvent
 from escher_core.support.polygon import ConvexPolygon, convex_hull, signed_distance
 
-__all__ = ["BalanceWatch", "ComWatch", "ConvexPolygon", "FallDetector", "convex_hull", "signed_distance", "tilt_angle"]
-
-
-def tilt_angle(quaternion_xyzw) -> float:
-    """Angle (rad) between the base z axis and the world z axis, from a quaternion x y z w."""
-    x, y, z, w = (float(v) for v in quaternion_xyzw)
-    n2 = x * x + y * y + z * z + w * w
-    if not math.isfinite(n2) or n2 < 1e-12:
-        raise ValueError("base orientation quaternion must be finite and non-zero")
-    cos_tilt = 1.0 - 2.0 * (x * x + y * y) / n2     # R[2, 2]
-    return math.acos(min(1.0, max(-1.0, cos_tilt)))
+__all__ = ["BalanceWatch", "ComWatch", "ConvexPolygon", "FallDetector", "convex_hull", "signed_distance"]
 
 
 class FallDetector:

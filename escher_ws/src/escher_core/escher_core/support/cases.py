@@ -43,7 +43,7 @@ def escher_geometry() -> dict:
     sole = model.frame_placement(CONTACT_FRAMES[foot("left")])[0] - \
         model.frame_placement(CONTACT_FRAMES[foot("right")])[0]
     body = SupportBody.from_model(model)
-    friction = ControllerConfig.from_yaml().friction
+    friction = ControllerConfig.load().friction
     return {"foot_half_extents": body.half_extents[foot("left")],
             "palm_half_extents": body.half_extents[THESIS_HAND],
             "sole_spacing": float(abs(sole[1])), "mass": body.mass,
