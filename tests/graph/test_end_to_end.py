@@ -41,6 +41,12 @@ def test_estimate_lies_in_the_thesis_window_and_widens_the_cone(recorded):
     assert result["controller_mu_before"] == pytest.approx(0.2)
     assert result["controller_mu_after"] == pytest.approx(result["mu_s_estimate"], abs=1e-12)
     assert (folder / "run.png").stat().st_size > 10_000
+    # issue 14: the wider cone widens the static-equilibrium region of the same stance (only mu differs)
+    before, after = result["support_area_before_m2"], result["support_area_after_m2"]
+    print(f"support region {before:.4f} -> {after:.4f} m^2 ({100 * (after / before - 1):+.1f} %); published "
+          f"{result['support_area_published_before_m2']} -> {result['support_area_published_after_m2']}")
+    assert after > before * 1.01
+    assert result["support_area_published_before_m2"] > 0.0 and result["support_area_published_after_m2"] > 0.0
 
 
 def test_offline_estimate_of_the_recorded_run_equals_the_live_one(recorded):
