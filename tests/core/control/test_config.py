@@ -11,7 +11,7 @@ def test_every_parameter_comes_from_the_definition_file():
     cfg, defaults = ControllerConfig.load(), schema("momentum_controller").defaults()
     assert cfg.flat() == {name: value for name, value in defaults.items() if name != "use_sim_time"}
     assert cfg.friction.left_hand == 0.2 and cfg.friction.left_foot == 0.8     # the groups are attributes
-    assert cfg.limits.hand_max_force == 150.0 and cfg.qp.max_iter == 4000 and cfg.qp.polish is False
+    assert cfg.limits.hand_max_force == 150.0 and cfg.qp.max_iter == 4000 and cfg.qp.eps_abs == 1e-5
     assert {name.split(".")[1] for name in defaults if name.startswith("friction.")} == set(CONTACTS)
     assert not hasattr(cfg, "use_sim_time")                                     # rclpy's, not the core's
     again = ControllerConfig.load({"weights.contact": 10, "friction.right_hand": 0.5})
