@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from escher_core.model import names
+from escher_core.motion.estimate import StateEstimate
 from escher_core.motion.kinematics import MotionKinematics
 
 
@@ -32,6 +33,19 @@ def test_dcm_of_a_robot_at_rest_is_its_com(kin):
         assert np.allclose(p, kin.model.contact_points_world(contact).mean(axis=0), atol=1e-12)
         assert np.allclose(r.T @ r, np.eye(3), atol=1e-9)
     assert inp.hand_speeds == {"left_hand": 0.0, "right_hand": 0.0}
+
+
+def test_the_contact_frames_of_a_tick_stay_those_of_its_state(kin):
+    # the motion manager keeps a tick's frames while the model moves on to the next state
+    q, v = standing_q(kin), np.zeros(kin.model.nv)
+    first = kin.inputs(q, v)
+    est = StateEstimate(state_timeout=0.1)
+    est.ingest(0.0, first)
+    assert est.frames is not None and est.t == 0.0           # a complete estimate: frames taken
+    kept = {c: p.copy() for c, (p, _) in first.contact_frames.items()}
+    kin.inputs(standing_q(kin, z=1.3), v)                     # the model updated 0.3 m higher
+    for c in names.CONTACTS:
+        assert np.allclose(first.contact_frames[c][0], kept[c], atol=1e-12)
 
 
 def test_dcm_shifts_by_velocity_over_omega(kin):

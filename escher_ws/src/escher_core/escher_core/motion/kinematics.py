@@ -36,5 +36,7 @@ class MotionKinematics:
         ground = float(np.mean([m.contact_pose[f][0][2] for f in names.FEET]))   # = the corners' mean
         xi = dcm(m.com, m.vcom, omega(m.com[2] - ground, self.gravity))
         hand_speeds = {hand: float(np.linalg.norm(m.contact_vel[hand][:3])) for hand in names.HANDS}
-        return MotionInputs(dcm=xi, com=m.com.copy(), contact_frames=m.contact_pose, hand_speeds=hand_speeds,
+        # a plain dict of copies: the model's contact_pose is valid only until its next update()
+        frames = {c: (np.array(m.contact_pose[c][0]), np.array(m.contact_pose[c][1])) for c in names.CONTACTS}
+        return MotionInputs(dcm=xi, com=m.com.copy(), contact_frames=frames, hand_speeds=hand_speeds,
                             base_orientation=np.asarray(q[3:7], dtype=float))
