@@ -39,7 +39,7 @@ def vertices(msg: PolygonStamped) -> np.ndarray:
 @pytest.fixture(scope="module")
 def graph(tmp_path_factory):
     nodes = [NodeSpec(topics.COMMS_MANAGER, {"scenario": "box", "ground_truth_rate": 500.0}),
-             NodeSpec(topics.MOMENTUM_CONTROLLER), NodeSpec(topics.MOTION_MANAGER)]
+             NodeSpec(topics.STATE_ESTIMATOR), NodeSpec(topics.MOMENTUM_CONTROLLER), NodeSpec(topics.MOTION_MANAGER)]
     with Graph(nodes, log_dir=tmp_path_factory.mktemp("logs"), env=ros_env(DOMAIN)) as g, \
             GraphClient("test_support_region", domain_id=DOMAIN) as client:
         com, regions, states = [], [], []
