@@ -36,7 +36,8 @@ DOMAINS: dict[str, int] = {
     "bag_replay": 69,
     "bag_durability": 70, "bag_durability_kill": 71,   # tools/bag_durability.py --domain 70
     "state_estimation": 72,
-    "walking": 73, "teleop": 74, "walk_in_demo": 75,
+    "support_region": 73,
+    "walking": 74, "teleop": 75, "walk_in_demo": 76,
 }
 assert len(set(DOMAINS.values())) == len(DOMAINS), "two test subjects share a DDS domain"
 

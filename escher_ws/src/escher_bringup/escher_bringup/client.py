@@ -6,7 +6,8 @@ from __future__ import annotations
 
 from escher_interfaces.msg import Footstep, FrictionEstimate, MotionState, WalkStatus
 from escher_interfaces.srv import ApplyWrench, EstimateFriction, Footsteps, SetBehavior, SetContact, WalkTo
-from geometry_msgs.msg import WrenchStamped
+from geometry_msgs.msg import PolygonStamped, WrenchStamped
+from nav_msgs.msg import Odometry
 from rcl_interfaces.srv import GetParameters
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
@@ -16,6 +17,7 @@ from escher_core import messages, topics
 from escher_core.model import names
 from escher_core.model.postures import HAND_TO_BOX_PATH, POSTURES
 from escher_core.motion.codes import RETRY_LATER
+from escher_core.support.polygon import polygon_area
 from escher_ros.session import Session, SessionError
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -41,6 +43,8 @@ class GraphClient(Session):
         self.posture_pub = self.node.create_publisher(JointState, topics.POSTURE_TARGET, 10)
         self.walk_status: WalkStatus | None = None
         self.node.create_subscription(WalkStatus, topics.WALK_STATUS, self._on_walk_status, LATCHED)
+        self.support_regions: list[tuple[float, float]] = []   # (stamp s, area m^2) of each published region
+        self.node.create_subscription(PolygonStamped, topics.SUPPORT_REGION, self._on_region, LATCHED)
 
     def _on_walk_status(self, msg: WalkStatus) -> None:
         self.walk_status = msg
@@ -51,6 +55,30 @@ class GraphClient(Session):
     def _on_truth(self, msg: WrenchStamped) -> None:
         f = msg.wrench.force
         self.true_hand.append((messages.stamp_seconds(msg), f.x, f.y, f.z))
+
+    def _on_region(self, msg: PolygonStamped) -> None:
+        area = polygon_area([(p.x, p.y) for p in msg.polygon.points])
+        self.support_regions.append((messages.stamp_seconds(msg), area))
+
+    def support_area(self) -> float | None:
+        """m^2 of the last support region the motion manager published."""
+        return self.support_regions[-1][1] if self.support_regions else None
+
+    def robot_state(self, order: messages.JointOrder, timeout: float = 30.0):
+        """(q, v) of one joint state and the odometry before it (what the nodes see), in
+        Pinocchio's convention (escher_core.messages.robot_state)."""
+        got: dict = {}
+        subs = [self.node.create_subscription(Odometry, topics.ODOMETRY, lambda m: got.__setitem__("odom", m), 10),
+                self.node.create_subscription(JointState, topics.JOINT_STATES,
+                                              lambda m: got.__setitem__("joints", m) if "odom" in got else None, 10)]
+        try:
+            if not self.spin_until(lambda: "joints" in got, timeout):
+                raise GraphError(f"no {topics.JOINT_STATES} and {topics.ODOMETRY} within {timeout} s")
+            q, v, _ = messages.robot_state(got["odom"], got["joints"], order)
+            return q, v
+        finally:
+            for sub in subs:
+                self.node.destroy_subscription(sub)
 
     def _on_clock(self, msg: Clock) -> None:
         self.sim_time = messages.time_seconds(msg.clock)

@@ -19,6 +19,8 @@ BAG_RECORDER = "bag_recorder"
 BAG_PLAYER = "bag_player"
 
 CLOCK = "/clock"
+# every rclpy node publishes its parameter changes here (absolute, as rclpy's publisher is)
+PARAMETER_EVENTS = "/parameter_events"
 
 # sensors (comms manager: what ESCHER's hardware publishes)
 JOINT_STATES = "joint_states"
@@ -62,6 +64,7 @@ LOOK_AT = f"{MOTION_MANAGER}/look_at"                    # user -> motion manage
 HAND_POSE = f"{MOTION_MANAGER}/hand_pose"                # motion manager -> controller (hand pose task)
 LOOK_TARGET = f"{MOTION_MANAGER}/look_target"            # motion manager -> controller (look task)
 POSTURE_COMMAND = f"{MOTION_MANAGER}/posture"            # motion manager -> controller (Freeze, Soft Stop)
+SUPPORT_REGION = f"{MOTION_MANAGER}/support_region"
 
 # momentum controller
 CONTROLLER_STATUS = f"{MOMENTUM_CONTROLLER}/status"

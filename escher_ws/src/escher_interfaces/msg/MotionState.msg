@@ -27,10 +27,12 @@ uint8 STATE_ESTIMATE_STALE=24   # the state estimate is too old: the hands are d
 uint8 HAND_RELEASED=25          # a hand deloaded and released
 uint8 TIME_WENT_BACK=26         # sim time went back (a reset)
 uint8 AUTO_STAND=27             # auto_stand_time reached
-uint8 WALK_STARTED=28           # the controller started a walk or step list
-uint8 WALK_DONE=29              # every step landed and the robot stands
-uint8 WALK_FAILED=30            # the controller did not start a walk or gave it up
-uint8 SOFT_STOP_DONE=31         # the arms reached the safe posture: soft_stop -> stand
+uint8 COM_OUTSIDE_SUPPORT=28    # the CoM's ground projection left the support region
+uint8 COM_INSIDE_SUPPORT=29     # ... and is back inside it
+uint8 WALK_STARTED=30           # the controller started a walk or step list
+uint8 WALK_DONE=31              # every step landed and the robot stands
+uint8 WALK_FAILED=32            # the controller did not start a walk or gave it up
+uint8 SOFT_STOP_DONE=33         # the arms reached the safe posture: soft_stop -> stand
 std_msgs/Header header
 string behavior        # e.g. "stand", "stand_manipulate", "multi_contact"
 string locomotion
@@ -38,7 +40,7 @@ string manipulation
 string attention
 string[] contacts      # hands currently in contact ("left_hand", "right_hand")
 float64[] contact_weights   # loading of each contact in [0, 1]
-string message         # why the last transition happened
+string message         # why the last transition happened (or the last event)
 uint8 code             # ... as a code (the constants above)
 string gait_phase      # walk/step: standing, double_support, single_support_left, single_support_right, stopping
 uint32 plan_id         # the last walk or step list (0: none yet)

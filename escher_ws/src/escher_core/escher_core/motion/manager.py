@@ -24,16 +24,21 @@ from escher_core.motion.estimate import StateEstimate
 from escher_core.motion.loading import HandLoad, hand_setpoints
 from escher_core.motion.multi_contact import MultiContact
 from escher_core.motion.machines import AttentionMachine, LocomotionMachine, ManipulationMachine
+from escher_core.motion.region import SupportTracker, support_contacts
 from escher_core.motion.safeguard import SlipSafeguard
 from escher_core.motion.signals import MotionInputs, MotionOutput
-from escher_core.motion.support import FallDetector
+from escher_core.motion.support import BalanceWatch
 from escher_core.motion.teleop import Teleop, TeleopConfig
 from escher_core.motion.walking import WalkAnswer, WalkContext, WalkingConfig, WalkSupervisor
 
 
 class MotionManager(MultiContact):
+    """body: escher_core.support.body.SupportBody (None: ESCHER's URDF); controller: the initial
+    friction.* and limits.* of the controller (None: its parameter file's); see `support`.
+    walking, teleop: the walk supervisor's and the teleoperation's settings (None: the parameter file's)."""
+
     def __init__(self, config: MotionConfig | None = None, walking: WalkingConfig | None = None,
-                 teleop: TeleopConfig | None = None):
+                 teleop: TeleopConfig | None = None, body=None, controller: dict | None = None):
         self.config = config if config is not None else MotionConfig.load()
         self.walking = WalkSupervisor(walking if walking is not None else WalkingConfig.load())
         self.teleop = Teleop(teleop if teleop is not None else TeleopConfig.load())
@@ -44,7 +49,9 @@ class MotionManager(MultiContact):
         self.manipulation = ManipulationMachine(man)
         self.attention = AttentionMachine(att)
         self.safeguard = SlipSafeguard(c.slip_velocity_threshold, c.slip_debounce_time)
-        self.fall_detector = FallDetector(c.fall_dcm_margin, c.fall_tilt_limit, c.fall_debounce_time)
+        self.balance = BalanceWatch(c)
+        self.support = SupportTracker(body, c.support_region_rate, c.support_position_tolerance,
+                                      c.support_angle_tolerance, controller)
         self.estimate = StateEstimate(c.state_timeout)
         self._loads: dict[str, HandLoad] = {}
         self._t: float | None = None
@@ -57,15 +64,12 @@ class MotionManager(MultiContact):
     def behavior(self) -> str:
         return self._behavior.state
 
-    def dcm_distance(self) -> float | None:
-        """Signed distance (m, > 0 inside) of the DCM to the support polygon of feet and palms in contact."""
-        return self.estimate.dcm_distance(list(self._loads))
 
     def _stable(self, need_stand_time: bool) -> tuple[MotionCode, str]:
         """The stable-stand condition of 3.2.1 on the last state estimate."""
         c, entered = self.config, self._behavior.entered_at
         stood = self._t - (entered if entered is not None else self._t) if need_stand_time else None
-        return self.estimate.stable(self._t, list(self._loads), c.stable_dcm_margin, c.stable_tilt_limit,
+        return self.estimate.stable(self._t, self.support, c.stable_dcm_margin, c.stable_tilt_limit,
                                     stood, c.min_stand_time)
 
     # ------------------------------------------------------------------ transitions
@@ -84,7 +88,7 @@ class MotionManager(MultiContact):
         if behavior != "multi_contact":
             self._loads.clear()
             self.safeguard.resume()      # a suspension never outlives the multi-contact it was for
-        self.fall_detector.reset()
+        self.balance.fall.reset()
         if behavior not in WALKING | STEPPING:
             self.walking.abandon()
         self.teleop.entered(behavior, man, att, self._t)
@@ -174,7 +178,7 @@ class MotionManager(MultiContact):
                                             f"time went back by {-dt:.3f} s (sim reset?); ramps hold"))
             dt = 0.0
             self._behavior.entered_at = t
-            self.fall_detector.reset()
+            self.balance.reset()
             self.safeguard.clear_timers()
         self._t = t
         if self._behavior.entered_at is None:
@@ -184,14 +188,16 @@ class MotionManager(MultiContact):
             self.walking.ingest(t, inputs.sole_poses, inputs.walk_status)
             self.teleop.ingest(inputs.joint_names, inputs.joint_positions, inputs.frames, inputs.neck_limits)
         c, est = self.config, self.estimate
-        # fall detection: DCM out of the support region or the base tipping over
+        # fall detection: DCM out of the support region or the base tipping over; the CoM's report
         armed = self.behavior != "fall" and (self.locomotion.controller_active or c.fall_detection_in_joint_hold)
         if armed and est.fresh(est.t, t) and est.t == t:
-            reason = self.fall_detector.update(t, self.dcm_distance(), est.tilt)
+            moved, reason = self.balance.update(t, self.support, est)
+            if moved:
+                self._note(moved.code, moved.message)
             if reason:
                 self._enter("fall", MotionCode.FALL_DETECTED, f"{self.behavior} -> fall: {reason}")
         elif not armed:
-            self.fall_detector.reset()
+            self.balance.reset()
         if self.behavior == "multi_contact":
             self._tick_multi_contact(t, dt)
         for event in (self.walking.update(t), self.teleop.update(t)):
@@ -205,7 +211,10 @@ class MotionManager(MultiContact):
                 self._auto_stand_done = True
             elif self.request_behavior("stand").success:
                 self._events.append(MotionEvent(MotionCode.AUTO_STAND, f"auto stand at t = {t:.3f} s"))
-        return self.output()
+        out = self.output()
+        if self.support.due(t):    # at most support_region_rate per s; recomputed only on a change
+            self.support.update(t, support_contacts(out), est.frames if est.fresh(est.t, t) else None)
+        return out
 
     # ------------------------------------------------------------------ outputs
     def output(self) -> MotionOutput:
