@@ -12,6 +12,18 @@ comms_manager:
     read_only: true
     validation:
       not_empty<>: []
+  sensors:
+    type: string
+    default_value: ""
+    description: "sensor profile, config/sensors_<name>.yaml (ideal, realistic); empty = the scenario's `sensors:`"
+    read_only: true
+  sensor_seed:
+    type: int
+    default_value: -1
+    description: "seed of the sensor noise and the model error (one stream per sensor); -1 = the scenario's noise.seed"
+    read_only: true
+    validation:
+      gt_eq<>: [-1]
   gui:
     type: bool
     default_value: false
@@ -69,6 +81,13 @@ comms_manager:
     read_only: true
     validation:
       gt_eq<>: [0.0]
+  robot_x_offset:
+    type: double
+    default_value: 0.0
+    description: "m added to the scenario's robot x (e.g. -1.0 starts 1 m further back from the box: escher demo --walk-in)"
+    read_only: true
+    validation:
+      bounds<>: [-10.0, 10.0]
   duration:
     type: double
     default_value: 0.0
@@ -79,7 +98,7 @@ comms_manager:
   ground_truth_rate:
     type: double
     default_value: 100.0
-    description: "Hz of the ground_truth topics (at most control_rate)"
+    description: "Hz of the ground_truth topics (true base odometry, palm wrenches, slip, CoM; at most control_rate)"
     read_only: true
     validation:
       gt<>: [0.0]

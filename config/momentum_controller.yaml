@@ -135,6 +135,36 @@ momentum_controller:
       description: "posture task of the legs, per (rad/s^2)^2 (they serve the momentum task: CoM and pelvis set them)"
       validation:
         gt_eq<>: [0.0]
+    swing_foot:
+      type: double
+      default_value: 100.0
+      description: "swing-foot task position (eq. 3.6 on the sole of a foot in the air following its swing trajectory), per (m/s^2)^2"
+      validation:
+        gt_eq<>: [0.0]
+    swing_foot_rotation:
+      type: double
+      default_value: 30.0
+      description: "swing-foot task orientation, per (rad/s^2)^2"
+      validation:
+        gt_eq<>: [0.0]
+    hand_pose:
+      type: double
+      default_value: 30.0
+      description: "Cartesian teleop: a free palm following its commanded pose (position), per (m/s^2)^2"
+      validation:
+        gt_eq<>: [0.0]
+    hand_pose_rotation:
+      type: double
+      default_value: 10.0
+      description: "Cartesian teleop: the palm's orientation, per (rad/s^2)^2"
+      validation:
+        gt_eq<>: [0.0]
+    look:
+      type: double
+      default_value: 10.0
+      description: "Look: the head's x axis to the commanded point (neck joints), per (rad/s^2)^2"
+      validation:
+        gt_eq<>: [0.0]
     lambda_qdd:
       type: double
       default_value: 0.0001
@@ -182,6 +212,66 @@ momentum_controller:
       type: double
       default_value: 20.0
       description: "1/s, damping of a loaded contact's residual velocity"
+      validation:
+        gt_eq<>: [0.0]
+    swing_kp:
+      type: double
+      default_value: 400.0
+      description: "1/s^2, swing-foot position error feedback"
+      validation:
+        gt_eq<>: [0.0]
+    swing_kd:
+      type: double
+      default_value: 40.0
+      description: "1/s, swing-foot velocity error feedback"
+      validation:
+        gt_eq<>: [0.0]
+    swing_rotation_kp:
+      type: double
+      default_value: 300.0
+      description: "1/s^2, swing-foot orientation error feedback"
+      validation:
+        gt_eq<>: [0.0]
+    swing_rotation_kd:
+      type: double
+      default_value: 35.0
+      description: "1/s, swing-foot angular velocity error feedback"
+      validation:
+        gt_eq<>: [0.0]
+    hand_pose_kp:
+      type: double
+      default_value: 200.0
+      description: "1/s^2, palm position error feedback (Cartesian teleop)"
+      validation:
+        gt_eq<>: [0.0]
+    hand_pose_kd:
+      type: double
+      default_value: 28.0
+      description: "1/s, palm velocity error feedback (Cartesian teleop)"
+      validation:
+        gt_eq<>: [0.0]
+    hand_pose_rotation_kp:
+      type: double
+      default_value: 200.0
+      description: "1/s^2, palm orientation error feedback (Cartesian teleop)"
+      validation:
+        gt_eq<>: [0.0]
+    hand_pose_rotation_kd:
+      type: double
+      default_value: 28.0
+      description: "1/s, palm angular velocity error feedback (Cartesian teleop)"
+      validation:
+        gt_eq<>: [0.0]
+    look_kp:
+      type: double
+      default_value: 100.0
+      description: "1/s^2, gaze error feedback (Look)"
+      validation:
+        gt_eq<>: [0.0]
+    look_kd:
+      type: double
+      default_value: 20.0
+      description: "1/s, gaze rate feedback (Look)"
       validation:
         gt_eq<>: [0.0]
   limits:

@@ -37,6 +37,9 @@ DOMAINS: dict[str, int] = {
     "namespaces": 80, "robot_state_publisher": 81, "estimate_cancel": 82, "live_page": 83, "colcon_install": 84,
     "bag_cli": 85,
     "bag_durability": 70, "bag_durability_kill": 71,   # tools/bag_durability.py --domain 70
+    "state_estimation": 72,
+    "support_region": 73,
+    "walking": 74, "teleop": 75, "walk_in_demo": 76,
 }
 assert len(set(DOMAINS.values())) == len(DOMAINS), "two test subjects share a DDS domain"
 

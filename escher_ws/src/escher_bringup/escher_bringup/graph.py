@@ -28,6 +28,7 @@ NODES = {
     topics.MOMENTUM_CONTROLLER: "escher_control.momentum_controller",
     topics.MOTION_MANAGER: "escher_motion.motion_manager",
     topics.FRICTION_ESTIMATOR: "escher_friction.friction_estimator",
+    topics.STATE_ESTIMATOR: "escher_state.state_estimator",
     topics.BAG_RECORDER: "escher_bringup.bag_recorder",
     topics.ROBOT_STATE_PUBLISHER: "escher_description.robot_state_publisher",
     topics.BAG_PLAYER: "escher_bringup.bag_player",

@@ -1,22 +1,29 @@
 """momentum_controller: ESCHER's whole-body QP (thesis 3.2.3, 3.3, 4.2-4.3) as a ROS 2 node.
 
-A thin adapter around escher_core.control.MomentumController.  One QP per /joint_states message;
-the answer is published with the joint state's stamp (the comms manager's lockstep waits for it).
+A thin adapter around escher_core.control.MomentumController.  One QP per sensor tick: the joint
+state and the base estimate (pelvis/odom, the state estimator's) of the same stamp; the answer is
+published with that stamp (the comms manager's lockstep waits for it).
 
 Names: escher_core.topics (relative; the node's own are private, ~/).
 Subscribed:
   joint_states                     sensor_msgs/JointState (joint angles, rates; by name)
-  pelvis/odom                      nav_msgs/Odometry, REP 105: pose of `pelvis` in `world`, twist in
-                                   the child frame `pelvis` (= Pinocchio's free-flyer velocity)
+  pelvis/odom                      nav_msgs/Odometry (the state estimator's), REP 105: pose of `pelvis`
+                                   in `world`, twist in the child frame `pelvis` (= Pinocchio's
+                                   free-flyer velocity)
   motion_manager/contact_set       escher_interfaces/ContactSet (transient local): contacts + weights
   motion_manager/controller_active std_msgs/Bool (transient local): false = joint hold
   motion_manager/hand_task_weights ContactSet (transient local): hand contact task weight scales
   motion_manager/hand_wrench       escher_interfaces/HandWrenchSetpoint (transient local)
   friction_estimator/hand_wrench   escher_interfaces/HandWrenchSetpoint (volatile)
-  ~/posture_target, ~/com_target   joint teleop (JointState name + position), CoM shift (PointStamped)
+  ~/posture_target, ~/com_target   joint teleop (JointState name + position; taken in joint_teleop),
+                                   CoM shift (PointStamped)
+  left_ankle_ft/wrench, right_ankle_ft/wrench   touchdowns while walking (escher_control/walking.py)
+  motion_manager/footstep_plan, hand_pose, look_target, posture, state   walking and teleop
+                                   (escher_control/walking.py, teleop.py)
 Published:
   comms_manager/effort_commands    sensor_msgs/JointState (name + effort), stamp = the joint state's
   ~/status                         escher_interfaces/ControllerStatus
+  ~/walk_status                    escher_interfaces/WalkStatus (transient local, on change)
 Parameters: config/momentum_controller.yaml, its definition file (dotted names, e.g. friction.right_hand;
 use_sim_time defaults to false: the ticks are timed by the joint states' stamps). A bad start value
 exits 2 saying what is accepted; every one can be changed at run time through the standard
@@ -38,7 +45,7 @@ import threading
 import numpy as np
 import rclpy
 from escher_interfaces.msg import ContactSet, ControllerStatus, HandWrenchSetpoint
-from geometry_msgs.msg import PointStamped, Wrench
+from geometry_msgs.msg import PointStamped, Wrench, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -49,15 +56,21 @@ from escher_core import messages, topics
 from escher_core.control import ControllerConfig, MomentumController
 from escher_core.control.handover import Handover
 from escher_core.model import names
+from escher_core.stamps import StampGroups
 from escher_ros.conversions import fill_vector, fill_wrench
-from escher_ros.intake import IntakeThread, TakenByCaller, serialized, take, taken_by_intake
+from escher_ros.intake import IntakeThread, TakenByCaller, serialized, taken_by_intake
 from escher_ros.node_main import run_node
 from escher_ros.parameters import NodeParameters
+
+from escher_control.teleop import TeleopBridge
+from escher_control.walking import WalkBridge
 
 RELIABLE = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
 LATCHED = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=2,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 NODE = topics.MOMENTUM_CONTROLLER
+# a tick whose base estimate has not come is given up once a joint state 5 ms newer has (real time)
+TICK_HORIZON_NS = 5_000_000
 
 
 def private(name: str) -> str:
@@ -71,7 +84,7 @@ class MomentumControllerNode(Node):
         self.ctrl = MomentumController(config=ControllerConfig.from_parameters(self.params.values))
         self.names = list(self.ctrl.model.joint_names)
         self.joint_order = messages.JointOrder(self.names)
-        self.odom: Odometry | None = None
+        self.ticks = StampGroups(("joints", "odom"), TICK_HORIZON_NS)
         self.last_t = 0.0
         self.handover = Handover(self.ctrl.config)
 
@@ -85,11 +98,17 @@ class MomentumControllerNode(Node):
                                                  callback_group=direct)
         self.joints_sub = self.create_subscription(JointState, topics.JOINT_STATES, taken_by_intake, RELIABLE,
                                                    callback_group=direct)
+        ankles = {f: self.create_subscription(WrenchStamped, topics.ANKLE_FT[f], taken_by_intake, RELIABLE,
+                                              callback_group=direct) for f in names.FEET}
         fast = [self.odom_sub, self.joints_sub,
                 self.create_subscription(HandWrenchSetpoint, topics.ESTIMATOR_HAND_WRENCH, taken_by_intake,
-                                         RELIABLE, callback_group=direct)]
+                                         RELIABLE, callback_group=direct), *ankles.values()]
         locked = functools.partial(serialized, self.lock)
+        # walking (the motion manager's footstep plans, run tick by tick) and teleoperation inputs
+        self.walk = WalkBridge(self, locked, ankles)
+        self.teleop = TeleopBridge(self, locked)
         self.intake = IntakeThread(self, fast, locked(self.on_fast_message), name="controller tick",
+                                   raw=self.walk.is_ankle,
                                    consequence="no more commands (the comms manager falls back to joint hold)")
         self.create_subscription(ContactSet, topics.CONTACT_SET, locked(self.on_contact_set), LATCHED)
         self.create_subscription(Bool, topics.CONTROLLER_ACTIVE, locked(self.on_mm_active), LATCHED)
@@ -121,24 +140,22 @@ class MomentumControllerNode(Node):
 
     # ------------------------------------------------------------------ inputs
     def on_fast_message(self, topic: str, msg) -> None:
+        if self.walk.is_ankle(topic):
+            self.walk.on_ankle(topic, msg)
+            return
         if topic == self.joints_sub.topic_name:
-            self.catch_up_odom(msg.header.stamp)
-            self.on_joint_states(msg)
+            self.handover.on_joint_state(messages.stamp_seconds(msg))   # usable or not: the settle time
+            role = "joints"
         elif topic == self.odom_sub.topic_name:
-            self.on_odom(msg)
+            role = "odom"
         else:
             self.on_hand_wrench(msg)
-
-    def catch_up_odom(self, stamp) -> None:
-        """Take queued odometry up to the joint state's stamp, so one tick's state is consistent."""
-        while self.odom is None or messages.stamp_seconds(self.odom) < messages.time_seconds(stamp):
-            msg = take(self.odom_sub)
-            if msg is None:
-                return
-            self.on_odom(msg)
-
-    def on_odom(self, msg: Odometry) -> None:
-        self.odom = msg
+            return
+        for _, parts in self.ticks.add(role, messages.stamp_nanoseconds(msg), msg):
+            self.on_tick(parts["joints"], parts["odom"])
+        if role == "joints" and self.last_t == 0.0:
+            self.get_logger().info(f"waiting for {self.odom_sub.topic_name} (the state estimator)",
+                                   throttle_duration_sec=2.0)
 
     def on_contact_set(self, msg: ContactSet) -> None:
         try:
@@ -166,7 +183,12 @@ class MomentumControllerNode(Node):
             self.get_logger().warn(f"hand wrench setpoint dropped: {err}")
 
     def on_posture_target(self, msg: JointState) -> None:
-        """Partial posture-task reference: the named joints move to `position` (rad), others keep theirs."""
+        """Joint teleop: a partial posture-task reference (the named joints to `position`, rad; the
+        others keep theirs), taken while the manipulation machine allows joint teleop."""
+        if not self.teleop.joint_teleop_allowed():
+            self.get_logger().warn(f"posture target dropped: the manipulation machine is {self.teleop.manipulation} "
+                                   "(joint teleop is taken in joint_teleop)", throttle_duration_sec=1.0)
+            return
         index = {n: i for i, n in enumerate(self.names)}
         unknown = [n for n in msg.name if n not in index]
         values = np.asarray(msg.position, dtype=float)
@@ -188,24 +210,22 @@ class MomentumControllerNode(Node):
         self.ctrl.set_com_target(target, self.last_t)
 
     # ------------------------------------------------------------------ one tick
-    def _state(self, js: JointState) -> tuple[np.ndarray, np.ndarray] | None:
+    def _state(self, js: JointState, odom: Odometry) -> tuple[np.ndarray, np.ndarray] | None:
         try:
-            q, v, _ = messages.robot_state(self.odom, js, self.joint_order)
+            q, v, _ = messages.robot_state(odom, js, self.joint_order)
         except ValueError as err:
             self.get_logger().warn(str(err), throttle_duration_sec=2.0)
             return None
         return q, v
 
-    def on_joint_states(self, js: JointState) -> None:
+    def on_tick(self, js: JointState, odom: Odometry) -> None:
+        """One tick: the joint state and the base estimate of one stamp."""
         t = messages.stamp_seconds(js)
         self.last_t = t
-        self.handover.on_joint_state(t)
-        if self.odom is None:
-            self.get_logger().info(f"waiting for {self.odom_sub.topic_name}", throttle_duration_sec=2.0)
-            return
-        state = self._state(js)
+        state = self._state(js, odom)
         if state is None:
             return
+        self.walk.tick(self.ctrl, t)
         try:
             command = self.handover.command(self.ctrl, *state, t)
         except ValueError as err:     # malformed state: say so, send nothing for it
@@ -238,8 +258,9 @@ class MomentumControllerNode(Node):
             fill_wrench(w, res.wrenches[c][:3], res.wrenches[c][3:])
             s.desired_wrenches.append(w)
             s.friction.append(float(res.friction[c]))
-        fill_vector(s.com, res.com)
-        fill_vector(s.dcm, res.dcm)
+        for field, value in (("com", res.com), ("dcm", res.dcm), ("com_reference", res.com_ref),
+                             ("dcm_reference", res.dcm_ref), ("vrp_reference", res.vrp_ref), ("vrp", res.vrp)):
+            fill_vector(getattr(s, field), value)
         self.pub_status.publish(s)
 
 

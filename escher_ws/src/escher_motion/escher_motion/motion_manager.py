@@ -1,18 +1,25 @@
 """motion_manager: the thesis's Motion Manager (3.2.1, Table 3.1, 4.3.2) as a ROS 2 node.
 
-A thin adapter around escher_core.motion.MotionManager. Ticks on joint_states (at most
-`update_rate` per s of sim time), with pelvis/odom, through the Pinocchio model for the DCM,
-support polygon and palm speeds. Names: escher_core.topics (relative; its own are private, ~/).
+A thin adapter around escher_core.motion.MotionManager. Ticks at most `update_rate` times per s
+of sim time on a joint state and the base estimate of the same stamp (pelvis/odom, the state
+estimator's), through the Pinocchio model for the DCM, support polygon and palm speeds; while no
+estimate has come for `state_timeout` s it ticks on the joint states alone, without a state. Names: escher_core.topics (relative; its own are private, ~/).
 
 Services:  ~/set_behavior (escher_interfaces/SetBehavior), ~/set_contact (SetContact),
-           ~/suspend_slip_safeguard (std_srvs/SetBool: true suspends, false resumes); every
-           answer carries a code (MotionState's constants) beside its message
+           ~/suspend_slip_safeguard (std_srvs/SetBool: true suspends, false resumes), ~/walk_to,
+           ~/footsteps (escher_motion/locomotion.py); every answer carries a code (MotionState's
+           constants) beside its message
 Published (reliable, transient-local, on change):
            ~/state (MotionState), ~/contact_set (ContactSet: contacts + loading weights the
            controller may use; empty in joint hold), ~/hand_wrench (HandWrenchSetpoint, one per hand,
            palm contact frame), ~/hand_task_weights (ContactSet type: names left_hand/right_hand,
-           hand task weight scales in [0, 1]), ~/controller_active (std_msgs/Bool: false = joint hold)
-Subscribed: joint_states (sensor_msgs/JointState), pelvis/odom (nav_msgs/Odometry, REP 105)
+           hand task weight scales in [0, 1]), ~/controller_active (std_msgs/Bool: false = joint hold),
+           ~/support_region (geometry_msgs/PolygonStamped, frame world: the static-equilibrium CoM
+           region of the contacts holding the robot, CCW, z = the lowest contact's height; no
+           points when there is none), stamped with the sim time it was computed at
+Subscribed: joint_states (sensor_msgs/JointState), pelvis/odom (nav_msgs/Odometry, REP 105),
+           /parameter_events (the controller's friction.<contact> and limits.*_max_force; their
+           values at start from its get_parameters service: escher_ros.remote_parameters)
 Parameters: config/motion_manager.yaml (use_sim_time defaults to true).
 """
 from __future__ import annotations
@@ -23,6 +30,7 @@ from pathlib import Path
 
 from escher_interfaces.msg import ContactSet, HandWrenchSetpoint, MotionState
 from escher_interfaces.srv import SetBehavior, SetContact
+from geometry_msgs.msg import Point32, PolygonStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -34,13 +42,22 @@ from std_srvs.srv import SetBool
 from escher_core import messages, topics
 from escher_core.model import RobotModel, names
 from escher_core.motion import WARNINGS, MotionConfig, MotionManager, Reply
+from escher_core.stamps import StampGroups
 from escher_core.motion.kinematics import MotionKinematics
+from escher_core.motion.region import controller_parameter_names
+from escher_core.motion.teleop import TeleopConfig
+from escher_core.motion.walking import WalkingConfig
+from escher_core.support.body import SupportBody
 from escher_ros.conversions import fill_vector, time_from_seconds
 from escher_ros.intake import IntakeThread, TakenByCaller, serialized, taken_by_intake
 from escher_ros.node_main import run_node
 from escher_ros.parameters import NodeParameters
+from escher_ros.remote_parameters import RemoteParameters
+
+from escher_motion.locomotion import LocomotionInterface
 
 NODE = topics.MOTION_MANAGER
+TICK_HORIZON_NS = 20_000_000   # a joint state whose estimate has not come 20 ms of newer data later is given up
 SENSOR_QOS = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=10)
 
 
@@ -59,8 +76,10 @@ class MotionManagerNode(Node):
         self.params = NodeParameters(self)
         self.config = MotionConfig.from_parameters(self.params.values)
         self.update_period = 1.0 / self.params.values["update_rate"]
-        self.core = MotionManager(self.config)
         self.kinematics = self._load_kinematics(self.params.values["urdf"])
+        self.core = MotionManager(self.config, WalkingConfig.from_parameters(self.params.values),
+                                  TeleopConfig.from_parameters(self.params.values),
+                                  body=SupportBody.from_model(self.kinematics.model))
         self.joint_order = messages.JointOrder(self.kinematics.joint_names)
 
         self.pub_state = self.create_publisher(MotionState, private(topics.MOTION_STATE), latched())
@@ -69,6 +88,7 @@ class MotionManagerNode(Node):
                                                 latched(len(names.HANDS)))
         self.pub_task = self.create_publisher(ContactSet, private(topics.HAND_TASK_WEIGHTS), latched())
         self.pub_active = self.create_publisher(Bool, private(topics.CONTROLLER_ACTIVE), latched())
+        self.pub_region = self.create_publisher(PolygonStamped, private(topics.SUPPORT_REGION), latched())
         # the 1 kHz sensors are taken on the intake thread, which runs the tick (escher_ros.intake:
         # no executor cost per message); the services run in the executor, under the same lock
         self.lock = threading.Lock()
@@ -84,8 +104,14 @@ class MotionManagerNode(Node):
         self.create_service(SetBehavior, private(topics.SET_BEHAVIOR), serialized(self.lock, self.on_set_behavior))
         self.create_service(SetContact, private(topics.SET_CONTACT), serialized(self.lock, self.on_set_contact))
         self.create_service(SetBool, private(topics.SUSPEND_SLIP_SAFEGUARD), serialized(self.lock, self.on_suspend))
+        # walking (walk_to, footsteps, the controller's walk status) and teleoperation (hand pose, look)
+        self.locomotion = LocomotionInterface(self, lambda callback: serialized(self.lock, callback))
+        self.controller = RemoteParameters(self, self.params.values["controller_node"], controller_parameter_names(),
+                                           serialized(self.lock, self.on_controller_parameter))
         self.odom: Odometry | None = None
-        self.odom_data: bytes | None = None   # newer odometry, serialized, not yet needed by a tick
+        self.odom_stamp_ns: int | None = None    # newest odometry taken (serialized until a tick needs it)
+        # a joint state and the estimate of its stamp (the estimate comes after: it is made from it)
+        self.ticks = StampGroups(("joints", "odom"), TICK_HORIZON_NS)
         self.last_tick: float | None = None
         self._last = {}
         self.publish(force=True)
@@ -107,17 +133,21 @@ class MotionManagerNode(Node):
 
     # ------------------------------------------------------------------ inputs
     def on_sensor(self, topic: str, data: bytes) -> None:
-        """Serialized sensor messages (1 kHz): only the joint states of a due tick (update_rate)
-        and the odometry it uses are deserialized."""
-        if topic != self.joints_sub.topic_name:
-            self.odom_data = data
-            return
-        if not self.due(messages.cdr_header_stamp_nanoseconds(data) * 1e-9):
-            return
-        if self.odom_data is not None:
-            self.on_odom(deserialize_message(self.odom_data, Odometry))
-            self.odom_data = None
-        self.on_joint_states(deserialize_message(data, JointState))
+        """Serialized sensor messages (1 kHz): only the joint state and odometry of a due tick
+        (update_rate) are deserialized."""
+        stamp_ns = messages.cdr_header_stamp_nanoseconds(data)
+        joints = topic == self.joints_sub.topic_name
+        if not joints:
+            self.odom_stamp_ns = stamp_ns
+        for t_ns, parts in self.ticks.add("joints" if joints else "odom", stamp_ns, data):
+            if self.last_tick is not None and 0.0 < self.last_tick - t_ns * 1e-9 <= self.config.state_timeout:
+                continue     # its joint state already ticked without an estimate
+            if self.due(t_ns * 1e-9):
+                self.on_odom(deserialize_message(parts["odom"], Odometry))
+                self.on_joint_states(deserialize_message(parts["joints"], JointState))
+        stale = self.odom_stamp_ns is None or stamp_ns - self.odom_stamp_ns > self.config.state_timeout * 1e9
+        if joints and stale and self.due(stamp_ns * 1e-9):     # no estimate: the machines tick without one
+            self.on_joint_states(deserialize_message(data, JointState))
 
     def due(self, t: float) -> bool:
         """Whether a tick at sim time t (s) is due: update_period after the last one (or time went back)."""
@@ -137,6 +167,7 @@ class MotionManagerNode(Node):
                 try:
                     q, v, _ = messages.robot_state(self.odom, msg, self.joint_order)
                     inputs = self.kinematics.inputs(q, v)
+                    inputs.walk_status = self.locomotion.status
                 except ValueError as err:
                     self.get_logger().warn(f"state estimate skipped: {err}", throttle_duration_sec=2.0)
         out = self.core.tick(t, inputs)
@@ -146,6 +177,14 @@ class MotionManagerNode(Node):
             else:
                 self.get_logger().info(event.message)
         self.publish()
+
+    def on_controller_parameter(self, name: str, value) -> None:
+        """A friction or force limit of the controller: the support region follows at its next check."""
+        try:
+            if self.core.support.set_controller_parameter(name, value):
+                self.get_logger().info(f"{self.controller.remote} {name} = {value}")
+        except ValueError as err:
+            self.get_logger().warn(f"{self.controller.remote} {name} ignored: {err}")
 
     # ------------------------------------------------------------------ services
     def _answered(self, what: str, reply: Reply) -> None:
@@ -187,7 +226,8 @@ class MotionManagerNode(Node):
         stamp = time_from_seconds(out.t) if out.t is not None else self.get_clock().now().to_msg()
         hands = out.hand_contacts
         state_key = (out.behavior, out.locomotion, out.manipulation, out.attention,
-                     tuple(sorted(hands.items())), out.message, out.code)
+                     tuple(sorted(hands.items())), out.message, out.code, out.gait_phase, out.plan_id,
+                     out.steps_done, out.steps_planned)
         if self._changed("state", state_key, force):
             msg = MotionState()
             msg.header.stamp = stamp
@@ -196,6 +236,8 @@ class MotionManagerNode(Node):
             msg.contacts = list(hands)
             msg.contact_weights = [float(w) for w in hands.values()]
             msg.message, msg.code = out.message, int(out.code)
+            msg.gait_phase, msg.plan_id = out.gait_phase, int(out.plan_id)
+            msg.steps_done, msg.steps_planned = int(out.steps_done), int(out.steps_planned)
             self.pub_state.publish(msg)
         if self._changed("contacts", tuple(out.contacts.items()), force):
             msg = ContactSet(names=list(out.contacts), weights=[float(w) for w in out.contacts.values()])
@@ -215,6 +257,21 @@ class MotionManagerNode(Node):
             self.pub_task.publish(msg)
         if self._changed("active", out.controller_active, force):
             self.pub_active.publish(Bool(data=bool(out.controller_active)))
+        self.locomotion.publish(out, stamp)
+        if self._changed("region", self.core.support.version, force):
+            self.publish_region()
+
+    def publish_region(self) -> None:
+        support = self.core.support
+        msg = PolygonStamped()
+        msg.header.frame_id = names.WORLD_FRAME
+        msg.header.stamp = time_from_seconds(support.t) if support.t is not None else self.get_clock().now().to_msg()
+        if support.polygon is not None:
+            msg.polygon.points = [Point32(x=float(x), y=float(y), z=float(support.height))
+                                  for x, y in support.polygon.vertices]
+        self.pub_region.publish(msg)
+        if support.t is not None:
+            self.get_logger().info(f"support region: {support.message}", throttle_duration_sec=1.0)
 
 
 def main(argv: list[str] | None = None) -> int:
