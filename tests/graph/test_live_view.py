@@ -39,6 +39,7 @@ def solid_figure(png) -> tuple[int, int, int]:
 def test_the_page_shows_the_robot_standing(tmp_path):
     d, port = domain("live_page"), free_port()
     with NodeProcess("escher_comms.comms_manager", d, {"scenario": "standing"}), \
+            NodeProcess("escher_state.state_estimator", d), \
             NodeProcess("escher_description.robot_state_publisher", d), \
             NodeProcess("escher_bringup.live_view", d, {"port": port}) as view:
         t0 = time.monotonic()

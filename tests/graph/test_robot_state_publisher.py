@@ -45,6 +45,7 @@ def received():
     d = domain("robot_state_publisher")
     got = {"description": [], "static": [], "moving": [], "palm": []}
     with NodeProcess("escher_comms.comms_manager", d, {"scenario": "standing"}), \
+            NodeProcess("escher_state.state_estimator", d), \
             NodeProcess("escher_description.robot_state_publisher", d) as rsp, Probe(d) as probe:
         node = probe.node
         node.create_subscription(String, topics.ROBOT_DESCRIPTION, got["description"].append, LATCHED)
