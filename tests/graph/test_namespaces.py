@@ -17,7 +17,7 @@ pytestmark = [pytest.mark.dds, pytest.mark.slow]
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 SPACES = ("/r1", "/r2")
 # the names every rclpy node has in the root namespace, whatever its own
-ROOT_NAMES = {"/rosout", "/parameter_events"}
+ROOT_NAMES = {"/rosout", topics.PARAMETER_EVENTS}
 
 
 @pytest.fixture(scope="module")

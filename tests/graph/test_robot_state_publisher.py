@@ -40,6 +40,17 @@ def as_dict(msg: TFMessage) -> dict:
     return out
 
 
+def base_stamp(msg: TFMessage) -> int | None:
+    return next((messages.stamp_nanoseconds(tf) for tf in msg.transforms if tf.child_frame_id == names.BASE_FRAME),
+                None)
+
+
+def matched(got: dict) -> list[tuple[TFMessage, PoseStamped]]:
+    """(tree, true palm pose) pairs of one stamp, after the first 50 trees (standing settled)."""
+    truth = {messages.stamp_nanoseconds(m): m for m in got["palm"]}
+    return [(msg, truth[base_stamp(msg)]) for msg in got["moving"][50:] if base_stamp(msg) in truth]
+
+
 @pytest.fixture(scope="module")
 def received():
     d = domain("robot_state_publisher")
@@ -53,7 +64,9 @@ def received():
         node.create_subscription(TFMessage, topics.TF, got["moving"].append, RELIABLE)
         node.create_subscription(PoseStamped, topics.ground_truth_hand(names.hand("right"), "pose"),
                                  got["palm"].append, RELIABLE)
-        assert probe.spin_until(lambda: len(got["moving"]) > 100 and got["palm"] and got["static"], 180), rsp.output()
+        # the tree's base is the state estimator's (its stamps); wait for 3 of them the ground truth also has
+        assert probe.spin_until(lambda: len(got["moving"]) > 100 and got["static"] and len(matched(got)) >= 3,
+                                180), rsp.output()
     return got
 
 
@@ -81,13 +94,8 @@ def test_tf_names_only_urdf_links_at_100_hz_of_sim_time(received):
 def test_the_right_palm_through_the_tree_is_where_the_simulator_has_it(received):
     """world -> pelvis (the base estimate) -> ... -> r_palm within 1 cm and 1 degree, standing."""
     static = as_dict(received["static"][0])
-    truth_by_stamp = {messages.stamp_nanoseconds(m): m for m in received["palm"]}
     checked = 0
-    for msg in received["moving"][-50:]:
-        stamp = next(messages.stamp_nanoseconds(tf) for tf in msg.transforms if tf.child_frame_id == names.BASE_FRAME)
-        truth = truth_by_stamp.get(stamp)
-        if truth is None:
-            continue
+    for msg, truth in matched(received):
         xyz, quat = compose({**static, **as_dict(msg)}, names.WORLD_FRAME, PALM)
         p, o = truth.pose.position, truth.pose.orientation
         assert np.linalg.norm(xyz - [p.x, p.y, p.z]) < 0.01
