@@ -28,9 +28,13 @@ box:
   yaw: 0.0
   mu_s: 0.5
   mu_k: 0.4
-# what the hardware stand-in publishes: config/sensors_realistic.yaml (ideal: the simulator's
-# own readings with the noise below)
-sensors: realistic
+# what the hardware stand-in publishes: config/sensors_<name>.yaml. The box scene (the demo, the
+# end-to-end estimate) keeps `ideal` (the simulator's own readings with the noise below) until the
+# estimator meets the thesis window on `realistic` too: measured on realistic, seeds 1/7 gave
+# mu_s 0.477 and 0.119-0.446 for 0.5 (a false maximum from 0.1-0.2 N of observer error per
+# measurement, the tare's reference off by the controller's 0.26 N tracking error), and seed 3 a
+# slip-safeguard trip while loading the hand (docs/usage.md). `escher demo --sensors realistic`.
+sensors: ideal
 noise:
   seed: 7
   imu_accel_std: 0.02        # m/s^2 per axis

@@ -56,7 +56,10 @@ def test_replay_into_the_live_estimator_gives_the_recorded_mu_s(rate):
     start tick (request start_time), gives the recorded live mu_s within 1%; a second request
     while it runs, and afterwards one for a start tick in the past, are refused."""
     recorded = recorded_result()
-    with NodeProcess("escher_friction.friction_estimator", DOMAIN) as estimator, Probe(DOMAIN) as probe:
+    # the sample was recorded before the estimated orientation and the force tare (issue 15): the
+    # live estimator runs with the recording's settings, as the offline re-run does
+    settings = {"orientation_source": "imu", "force_tare": False}
+    with NodeProcess("escher_friction.friction_estimator", DOMAIN, settings) as estimator, Probe(DOMAIN) as probe:
         client = probe.node.create_client(EstimateFriction, topics.ESTIMATE)
         assert client.wait_for_service(timeout_sec=60), estimator.output()
         progress = []

@@ -10,6 +10,7 @@ from escher_interfaces.srv import EstimateFriction
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
+from escher_bringup.commands.launch import start_pose
 from escher_core import messages, topics
 from tests.graph.support import NodeProcess, Probe, domain
 
@@ -21,6 +22,7 @@ INVALID, NOT_IN_CONTACT = FrictionEstimate.INVALID_REQUEST, FrictionEstimate.NOT
 @pytest.fixture(scope="module")
 def graph():
     with NodeProcess("escher_comms.comms_manager", DOMAIN, {"scenario": "box"}) as comms, \
+            NodeProcess("escher_state.state_estimator", DOMAIN, start_pose("box")), \
             NodeProcess("escher_motion.motion_manager", DOMAIN) as motion, \
             NodeProcess("escher_friction.friction_estimator", DOMAIN) as estimator:
         with Probe(DOMAIN) as probe:
