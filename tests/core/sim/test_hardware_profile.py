@@ -60,7 +60,11 @@ def test_defaults_fill_what_a_section_leaves_out():
 
 def test_scenarios_name_their_sensor_profile():
     from escher_core.sim.scenario import load_scenario, parse_scenario
-    assert load_scenario("box").sensors == "realistic"
+    assert load_scenario("standing").sensors == "realistic"
+    assert load_scenario("table").sensors == "realistic"
+    # the box scene (demo, end-to-end estimate) stays on ideal until the estimator meets the thesis
+    # window on realistic (config/scenario_box.yaml says why)
+    assert load_scenario("box").sensors == "ideal"
     assert parse_scenario({}, "x", "s.yaml").sensors == "ideal"
     with pytest.raises(ValueError, match=r"s.yaml: field 'sensors' must be one of .*ideal"):
         parse_scenario({"sensors": "perfect"}, "x", "s.yaml")
