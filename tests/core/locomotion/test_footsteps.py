@@ -134,3 +134,12 @@ def test_sole_size_matches_the_robot_model():
     pts = RobotModel().contacts["left_foot"].points
     assert np.ptp(pts[:, 0]) == pytest.approx(LIMITS.foot_length)
     assert np.ptp(pts[:, 1]) == pytest.approx(LIMITS.foot_width)
+
+
+def test_a_step_onto_another_level_is_refused_but_estimate_noise_is_not():
+    """Flat ground only: a 2 cm step up is refused, naming the heights; the soles of one floor as a
+    state estimate sees them (1 mm apart) are the same level (FLAT_GROUND_TOLERANCE, 5 mm)."""
+    stance = _stance()
+    with pytest.raises(ValueError, match="only flat ground"):
+        check_step(Footstep("left", 0.2, 0.2, 0.0, z=0.02), stance, LIMITS)
+    check_step(Footstep("left", 0.2, 0.2, 0.0, z=0.001), stance, LIMITS)

@@ -23,6 +23,10 @@ from escher_core.rotations import wrap_angle
 OTHER = {"left": "right", "right": "left"}
 LATERAL_SIGN = {"left": 1.0, "right": -1.0}     # a left foot lies at +y of the right foot
 
+# m: two soles on one flat floor as the base estimate sees them (its height error is a few mm;
+# the simulator's own soles agree to 1e-6 m); beyond it a step is taken as a change of level
+FLAT_GROUND_TOLERANCE = 0.005
+
 
 @dataclass(frozen=True)
 class Pose2D:
@@ -199,7 +203,7 @@ def check_step(step: Footstep, stance: Stance, limits: StepLimits, index: int = 
     if abs(rel.yaw) > limits.max_turn + 1e-9:
         raise ValueError(f"{what}: turns {math.degrees(rel.yaw):.1f} deg from the {base.side} foot; "
                          f"max_turn is {math.degrees(limits.max_turn):.1f} deg")
-    if abs(step.z - base.z) > 1e-6:
+    if abs(step.z - base.z) > FLAT_GROUND_TOLERANCE:
         raise ValueError(f"{what}: height {step.z:.3f} m differs from the {base.side} foot's "
                          f"{base.z:.3f} m; only flat ground is supported")
     gap = rect_gap(_rect(step.pose, limits.foot_length, limits.foot_width),
