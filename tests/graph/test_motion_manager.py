@@ -167,7 +167,8 @@ def test_malformed_illegal_and_unsupported_requests_change_nothing(graph):
     for name, code, expect in [("jump", M.INVALID_REQUEST, "'jump'"), ("", M.INVALID_REQUEST, "stand_prep"),
                                ("stand_manipulate", M.ILLEGAL_TRANSITION, "stand_prep -> stand_manipulate"),
                                ("multi_contact", M.ILLEGAL_TRANSITION, "multi_contact"),
-                               ("walk", M.NOT_SUPPORTED, "walk"), ("get_up", M.NOT_SUPPORTED, "get_up"),
+                               ("walk", M.ILLEGAL_TRANSITION, "stand_prep -> walk"),   # walking is built (issue 13)
+                               ("get_up", M.NOT_SUPPORTED, "get_up"),
                                ("fall", M.DETECTION_ONLY, "fall"), ("stand", M.NO_STATE_ESTIMATE, "stand")]:
         r = graph.behavior(name)
         assert not r.success and r.code == code and expect in r.message, (name, r.message)
