@@ -14,6 +14,7 @@ from escher_interfaces.msg import MotionState
 from geometry_msgs.msg import PointStamped, PoseStamped
 
 from escher_bringup.client import LATCHED, GraphClient
+from escher_bringup.commands.launch import start_pose
 from escher_bringup.graph import Graph, NodeSpec
 from escher_bringup.walk_watch import WalkWatch
 from escher_core import topics
@@ -33,6 +34,7 @@ ARM_OTHER = arm_posture("right", 0.2, -0.4, -0.3, 0.0)
 def graph(tmp_path_factory):
     # a 10 s command timeout: on a loaded machine a node may stall over the default 1 s
     nodes = [NodeSpec(topics.COMMS_MANAGER, {"scenario": "standing", "command_timeout": 10.0}),
+             NodeSpec(topics.STATE_ESTIMATOR, start_pose("standing")),     # pelvis/odom (issue 15)
              NodeSpec(topics.MOMENTUM_CONTROLLER),
              NodeSpec(topics.MOTION_MANAGER)]
     with Graph(nodes, log_dir=tmp_path_factory.mktemp("logs"), env=ros_env(DOMAIN)) as g, \

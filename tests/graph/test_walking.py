@@ -11,6 +11,7 @@ import pytest
 from escher_interfaces.msg import MotionState
 
 from escher_bringup.client import LATCHED, GraphClient
+from escher_bringup.commands.launch import start_pose
 from escher_bringup.graph import Graph, NodeSpec
 from escher_bringup.walk_session import WalkSession
 from escher_core import topics
@@ -30,6 +31,7 @@ FIGURES = ("steps", "distance_m", "duration_s", "mean_speed_mps", "final_positio
 def walking(tmp_path_factory):
     # a 10 s command timeout: on a loaded machine a node may stall over the default 1 s
     nodes = [NodeSpec(topics.COMMS_MANAGER, {"scenario": "standing", "command_timeout": 10.0}),
+             NodeSpec(topics.STATE_ESTIMATOR, start_pose("standing")),     # pelvis/odom (issue 15)
              NodeSpec(topics.MOMENTUM_CONTROLLER),
              NodeSpec(topics.MOTION_MANAGER)]
     with Graph(nodes, log_dir=tmp_path_factory.mktemp("logs"), env=ros_env(DOMAIN)) as g, \
