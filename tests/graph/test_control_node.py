@@ -145,5 +145,7 @@ def test_node_follows_the_motion_managers_contact_set():
                 ctrl.output()
             st = got["status"][-1]
             assert st.active and not st.fallback and set(st.contacts) == {"left_foot", "right_foot"}
-            assert t_of(got["status"][0]) >= t_on
+            # the controller may have taken the tick before the probe's last joint state (t_on) when the
+            # set reached it: one control period of slack, no more
+            assert t_of(got["status"][0]) >= t_on - 0.001 - 1e-9
             assert ctrl.alive() and comms.alive()

@@ -16,7 +16,7 @@ from rclpy.serialization import deserialize_message
 
 from escher_bringup.client import GraphClient
 from escher_bringup.commands.launch import graph_nodes
-from escher_bringup.graph import NODES, Graph
+from escher_bringup.graph import Graph
 from escher_core import messages, topics
 from escher_core.rotations import quat_to_matrix
 from escher_ros.intake import IntakeThread, TakenByCaller, taken_by_intake
@@ -74,7 +74,7 @@ def standing(tmp_path_factory):
         t_start = min(est.table()) * 1e-9
         client.wait_sim(max(STAND, t_start + STAND - client.sim_time) + 0.1, timeout=7200)
         subscriptions = {name: [t for t, _ in client.node.get_subscriber_names_and_types_by_node(name, "/")]
-                         for name in NODES if name != topics.BAG_RECORDER}
+                         for name in (spec.name for spec in nodes) if name != topics.BAG_RECORDER}
         for r in (est, truth, com):
             r.intake.stop()
         assert not g.dead(), g.dead()

@@ -12,6 +12,7 @@ from escher_interfaces.msg import MotionState
 from rclpy.serialization import deserialize_message, serialize_message
 from rosbags.serde import SerdeError
 from sensor_msgs.msg import JointState
+from std_msgs.msg import String
 
 from escher_core.bag import BagReader, BagWriter, cdr
 from escher_core.bag.typestore import escher_typestore
@@ -92,14 +93,12 @@ def test_the_bag_reader_reads_a_bag_written_with_serialize_message(tmp_path):
 
 def test_rclpys_bytes_padded_to_4_as_dds_carries_them_decode_and_other_lengths_do_not():
     """A bag written with serialize_message, played over DDS and recorded again, holds rclpy's
-    bytes padded to a multiple of 4 (MotionState "multi_contact", ["left_hand"]: 98 -> 100)."""
+    bytes padded to a multiple of 4 (std_msgs/String "ab": 11 -> 12 bytes; MotionState ends with
+    uint32 fields since issue 13, so its length is always 4-aligned)."""
     ts = escher_typestore()
-    original = motion_state(["left_hand"], [], "")
-    original.behavior = "multi_contact"
-    data = bytes(serialize_message(original))
+    data = bytes(serialize_message(String(data="ab")))
     assert len(data) % 4 != 0, "a layout whose rclpy length is not 4-aligned"
     padded = data + b"\0" * (-len(data) % 4)
-    msg = cdr.deserialize(ts, padded, STATE)
-    assert (msg.behavior, list(msg.contacts), list(msg.contact_weights)) == ("multi_contact", ["left_hand"], [])
+    assert cdr.deserialize(ts, padded, "std_msgs/msg/String").data == "ab"
     with pytest.raises(SerdeError):
-        cdr.deserialize(ts, padded + b"\0\0\0\0", STATE)
+        cdr.deserialize(ts, padded + b"\0\0\0\0", "std_msgs/msg/String")

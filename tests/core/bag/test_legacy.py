@@ -63,7 +63,8 @@ def test_each_side_maps_to_its_hand(tmp_path, recorded, today):
             stamp=w.typestore.types["builtin_interfaces/msg/Time"](sec=0, nanosec=5), frame_id="")
         w.write(MOTION_STATE, 5, state(header=header, behavior="multi_contact", locomotion="", manipulation="",
                                        attention="", contacts=recorded, contact_weights=np.zeros(len(recorded)),
-                                       message="", code=0))
+                                       message="", code=0, gait_phase="", plan_id=0, steps_done=0,
+                                       steps_planned=0))
     with BagReader(tmp_path / "b") as reader:
         [(_, _, msg)] = list(reader.messages())
     assert list(msg.contacts) == today
