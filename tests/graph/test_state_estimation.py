@@ -73,6 +73,8 @@ def standing(tmp_path_factory):
         assert client.spin_until(lambda: bool(est.table()), 300), g.log(topics.STATE_ESTIMATOR)
         t_start = min(est.table()) * 1e-9
         client.wait_sim(max(STAND, t_start + STAND - client.sim_time) + 0.1, timeout=7200)
+        # and until the recorder holds STAND s of estimates (its intake may lag the clock)
+        client.spin_until(lambda: max(est.table()) * 1e-9 >= t_start + STAND, 600)
         subscriptions = {name: [t for t, _ in client.node.get_subscriber_names_and_types_by_node(name, "/")]
                          for name in (spec.name for spec in nodes) if name != topics.BAG_RECORDER}
         for r in (est, truth, com):
@@ -84,7 +86,8 @@ def standing(tmp_path_factory):
 
 def test_no_node_subscribes_to_ground_truth(standing):
     subscriptions = standing[5]
-    assert set(subscriptions) == {topics.COMMS_MANAGER, topics.STATE_ESTIMATOR, topics.MOMENTUM_CONTROLLER,
+    assert set(subscriptions) == {topics.COMMS_MANAGER, topics.STATE_ESTIMATOR, topics.ROBOT_STATE_PUBLISHER,
+                                  topics.MOMENTUM_CONTROLLER,
                                   topics.MOTION_MANAGER, topics.FRICTION_ESTIMATOR}
     # not vacuous: every node's sensor subscriptions are seen
     assert topics.absolute(topics.IMU) in subscriptions[topics.STATE_ESTIMATOR]
