@@ -6,7 +6,13 @@ weights.posture, the legs weights.posture_legs. An arm whose hand is a loaded co
 contact, not its posture: its weight blends to the legs' weight with the contact's loading weight
 a, w = (1 - a) w_posture + a w_legs; a joint group released to another task (an arm to the hand
 pose task, the neck to the look task: release()) blends the same way. Gains gains.posture_kp,
-gains.posture_kd."""
+gains.posture_kd.
+
+A free arm (no loaded contact, not released) and a free neck also get an integral term,
++ Ki * integral of (q_ref - q) dt, clamped to gains.posture_integral_limit (rad/s^2): the
+controller's model is not the robot's (link masses and centres of mass are off by percents), and on
+the light forearm and wrist joints a PD acceleration task leaves tens of degrees of error under
+that model error. A group that is not free forgets its integral."""
 from __future__ import annotations
 
 import numpy as np
@@ -32,6 +38,8 @@ class PostureTask(Task):
         self.released = {g: 0.0 for g in self._groups}           # group -> weight in [0, 1] given away
         self._cols = np.arange(6, 6 + len(self.joint_names))
         self._ones = np.ones(len(self.joint_names))
+        self.integral = np.zeros(len(self.joint_names))          # rad s, of the free groups' joints
+        self._t_last: float | None = None
 
     @classmethod
     def for_robot(cls, model, config) -> list["PostureTask"]:
@@ -69,15 +77,35 @@ class PostureTask(Task):
         q[mask] = np.asarray(q_joints, dtype=float)[mask]
         self.set_reference(q)
 
+    def _given_away(self, ctx: TaskContext, group: str) -> float:
+        """Weight in [0, 1] the group follows something else with: its hand's contact loading, or a release."""
+        c = ctx.contacts.get(group)
+        return max(c.weight if c is not None else 0.0, self.released[group])
+
     def joint_weights(self, ctx: TaskContext) -> np.ndarray:
         w = ctx.config.weights
         jw = np.where(self._legs, w.posture_legs, w.posture)
         for group, mask in self._groups.items():
-            c = ctx.contacts.get(group)
-            a = max(c.weight if c is not None else 0.0, self.released[group])
+            a = self._given_away(ctx, group)
             if a > 0.0:
                 jw[mask] = (1.0 - a) * jw[mask] + a * w.posture_legs
         return jw
+
+    def integral_term(self, ctx: TaskContext, error: np.ndarray) -> np.ndarray:
+        """Ki * (integral of error dt) over the free groups' joints (rad/s^2), each clamped to
+        +-gains.posture_integral_limit; the integral advances by the time since the last tick."""
+        g = ctx.config.gains
+        dt = 0.0 if self._t_last is None else ctx.t - self._t_last
+        self._t_last = ctx.t
+        if not 0.0 <= dt <= 0.05:          # the first tick, a restart, or a clock jump
+            dt = 0.0
+        ki, limit = float(g.posture_ki), float(g.posture_integral_limit)
+        for group, mask in self._groups.items():
+            if ki == 0.0 or self._given_away(ctx, group) > 0.0:
+                self.integral[mask] = 0.0
+            else:
+                self.integral[mask] = np.clip(self.integral[mask] + error[mask] * dt, -limit / ki, limit / ki)
+        return ki * self.integral
 
     def columns(self, layout: QpLayout) -> np.ndarray:
         return self._cols
@@ -85,5 +113,7 @@ class PostureTask(Task):
     def term(self, ctx: TaskContext) -> CostTerm:
         g, model = ctx.config.gains, ctx.model
         q_r, v_r, a_r = self.reference(ctx.t)
-        b = a_r + float(g.posture_kp) * (q_r - model.q[7:]) + float(g.posture_kd) * (v_r - model.v[6:])
+        error = q_r - model.q[7:]
+        b = (a_r + float(g.posture_kp) * error + float(g.posture_kd) * (v_r - model.v[6:])
+             + self.integral_term(ctx, error))
         return CostTerm(self._cols, self._ones, b, self.joint_weights(ctx), diagonal=True)
