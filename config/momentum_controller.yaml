@@ -208,16 +208,28 @@ momentum_controller:
       description: "1/s, posture task damping"
       validation:
         gt_eq<>: [0.0]
+    free_posture_kp:
+      type: double
+      default_value: 900.0
+      description: "1/s^2, posture task stiffness of the free arms (no loaded contact, not given to the hand pose task) and the neck: light joints the model gets wrong by percents need a stiffer servo"
+      validation:
+        gt_eq<>: [0.0]
+    free_posture_kd:
+      type: double
+      default_value: 60.0
+      description: "1/s, posture task damping of the free arms and the neck"
+      validation:
+        gt_eq<>: [0.0]
     posture_ki:
       type: double
-      default_value: 300.0
-      description: "1/s^3, posture task integral gain on the free arms (no loaded contact, not given to the hand pose task) and the neck (not given to the look task): it takes up what the model's masses get wrong (a real robot's inertial parameters are off by percents; with PD alone a forearm roll joint sat 44 deg off); stable while posture_kd * posture_kp > posture_ki"
+      default_value: 3000.0
+      description: "1/s^3, posture task integral gain on the free arms and the neck: it takes up what the model's masses get wrong (with PD alone at Kp 100 a forearm roll joint sat 44 deg off under 3 % mass and 5 mm centre-of-mass error); stable while free_posture_kd * free_posture_kp > posture_ki"
       validation:
         gt_eq<>: [0.0]
     posture_integral_limit:
       type: double
-      default_value: 300.0
-      description: "rad/s^2, largest joint acceleration the posture integral may add (anti-windup; the forearm roll joint of ESCHER needs about 120 under 3% mass and 5 mm centre-of-mass error)"
+      default_value: 600.0
+      description: "rad/s^2, largest joint acceleration the posture integral may add (anti-windup)"
       validation:
         gt_eq<>: [0.0]
     contact_kd:

@@ -1,4 +1,5 @@
-"""PostureTask (tasks/posture.py): joint PD, legs weighted low, an arm on a contact follows it."""
+"""PostureTask (tasks/posture.py): joint PD, legs weighted low, an arm on a contact follows it, the
+free arms and the neck servoed harder with an integral term."""
 import numpy as np
 import pytest
 
@@ -17,8 +18,11 @@ def test_term_is_the_joint_pd_to_the_reference(model, config, moving_state):
     term = task.term(ctx)
     qdd = solve_rows(term, ctx.layout.nx)
     g = config.gains
-    np.testing.assert_allclose(qdd[6:model.nv], g.posture_kp * (task.q_ref - q[7:]) - g.posture_kd * v[6:],
-                               atol=1e-12)
+    free = task.free_joints(ctx)
+    assert free.sum() == 20 + 2 and not np.any(free & leg_mask(model.joint_names))     # both arms, the neck
+    kp = np.where(free, g.free_posture_kp, g.posture_kp)
+    kd = np.where(free, g.free_posture_kd, g.posture_kd)
+    np.testing.assert_allclose(qdd[6:model.nv], kp * (task.q_ref - q[7:]) - kd * v[6:], atol=1e-12)
     assert np.all(qdd[:6] == 0.0) and term.diagonal
     assert list(term.cols) == list(range(6, model.nv))
 
@@ -52,8 +56,9 @@ def test_a_move_is_a_minimum_jerk_reference_and_a_released_group_gives_its_weigh
     ctx = context(model, config, q, v, t=2.0)
     qdd = solve_rows(task.term(ctx), ctx.layout.nx)
     g = config.gains
-    np.testing.assert_allclose(qdd[6:model.nv], task.reference(2.0)[2] + g.posture_kp * (r - q[7:])
-                               + g.posture_kd * (rd - v[6:]), atol=1e-9)
+    legs = leg_mask(model.joint_names)
+    np.testing.assert_allclose(qdd[6:model.nv][legs], (task.reference(2.0)[2] + g.posture_kp * (r - q[7:])
+                                                       + g.posture_kd * (rd - v[6:]))[legs], atol=1e-9)
     right = arm_mask(model.joint_names, "right")
     task.release("right_hand", 1.0)
     w = task.term(ctx).weight
@@ -64,3 +69,23 @@ def test_a_move_is_a_minimum_jerk_reference_and_a_released_group_gives_its_weigh
     np.testing.assert_allclose(task.q_ref[~right], goal[~right])
     with pytest.raises(ValueError, match="posture group"):
         task.release("tail", 1.0)
+
+
+def test_the_integral_adds_up_on_free_joints_only_and_is_forgotten_under_a_loaded_hand(model, config, moving_state):
+    q, v = moving_state
+    (task,) = PostureTask.for_robot(model, config)
+    g = config.gains
+    right, legs = arm_mask(model.joint_names, "right"), leg_mask(model.joint_names)
+    error = task.q_ref - q[7:]
+    for k in range(3):                                   # three ticks of 1 ms: two steps of dt
+        task.term(context(model, config, q, v, t=1.0 + 0.001 * k))
+    np.testing.assert_allclose(task.integral[right], np.clip(0.002 * error[right], -g.posture_integral_limit / g.posture_ki,
+                                                               g.posture_integral_limit / g.posture_ki), atol=1e-12)
+    assert np.all(task.integral[legs] == 0.0) and np.any(task.integral[right] != 0.0)
+    loaded = context(model, config, q, v, t=1.003, weights={"left_foot": 1, "right_foot": 1, "right_hand": 0.5})
+    qdd = solve_rows(task.term(loaded), loaded.layout.nx)
+    assert np.all(task.integral[right] == 0.0)           # the loaded arm follows its contact
+    np.testing.assert_allclose(qdd[6:model.nv][right], (g.posture_kp * error - g.posture_kd * v[6:])[right], atol=1e-9)
+    for k in range(2000):                                # 2 s held off target: the clamp
+        task.term(context(model, config, q, v, t=2.0 + 0.001 * k))
+    assert np.max(np.abs(g.posture_ki * task.integral)) == pytest.approx(g.posture_integral_limit)

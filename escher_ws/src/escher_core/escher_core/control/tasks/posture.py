@@ -8,11 +8,13 @@ a, w = (1 - a) w_posture + a w_legs; a joint group released to another task (an 
 pose task, the neck to the look task: release()) blends the same way. Gains gains.posture_kp,
 gains.posture_kd.
 
-A free arm (no loaded contact, not released) and a free neck also get an integral term,
-+ Ki * integral of (q_ref - q) dt, clamped to gains.posture_integral_limit (rad/s^2): the
-controller's model is not the robot's (link masses and centres of mass are off by percents), and on
-the light forearm and wrist joints a PD acceleration task leaves tens of degrees of error under
-that model error. A group that is not free forgets its integral."""
+A free arm (no loaded contact, not released) and a free neck are servoed harder: gains
+gains.free_posture_kp / free_posture_kd plus an integral term Ki * integral of (q_ref - q) dt
+(gains.posture_ki, clamped to gains.posture_integral_limit, rad/s^2). The controller's model is not
+the robot's (link masses and centres of mass are off by percents), and on the light forearm, wrist
+and finger joints the torso's PD leaves tens of degrees of error under that model error (the
+walk_manipulate arm: 47 deg at Kp 100 without the integral). A group that is not free forgets its
+integral and goes back to the base gains."""
 from __future__ import annotations
 
 import numpy as np
@@ -91,20 +93,29 @@ class PostureTask(Task):
                 jw[mask] = (1.0 - a) * jw[mask] + a * w.posture_legs
         return jw
 
-    def integral_term(self, ctx: TaskContext, error: np.ndarray) -> np.ndarray:
-        """Ki * (integral of error dt) over the free groups' joints (rad/s^2), each clamped to
-        +-gains.posture_integral_limit; the integral advances by the time since the last tick."""
+    def free_joints(self, ctx: TaskContext) -> np.ndarray:
+        """Mask of the joints of the free groups: arms without a loaded contact, not released; the neck."""
+        free = np.zeros(len(self.joint_names), dtype=bool)
+        for group, mask in self._groups.items():
+            if self._given_away(ctx, group) == 0.0:
+                free |= mask
+        return free
+
+    def integral_term(self, ctx: TaskContext, error: np.ndarray, free: np.ndarray) -> np.ndarray:
+        """Ki * (integral of error dt) on the free joints (rad/s^2), each clamped to
+        +-gains.posture_integral_limit; the integral advances by the time since the last tick, and
+        is forgotten on the joints that are not free."""
         g = ctx.config.gains
         dt = 0.0 if self._t_last is None else ctx.t - self._t_last
         self._t_last = ctx.t
         if not 0.0 <= dt <= 0.05:          # the first tick, a restart, or a clock jump
             dt = 0.0
         ki, limit = float(g.posture_ki), float(g.posture_integral_limit)
-        for group, mask in self._groups.items():
-            if ki == 0.0 or self._given_away(ctx, group) > 0.0:
-                self.integral[mask] = 0.0
-            else:
-                self.integral[mask] = np.clip(self.integral[mask] + error[mask] * dt, -limit / ki, limit / ki)
+        self.integral[~free] = 0.0
+        if ki == 0.0:
+            self.integral[:] = 0.0
+        else:
+            self.integral[free] = np.clip(self.integral[free] + error[free] * dt, -limit / ki, limit / ki)
         return ki * self.integral
 
     def columns(self, layout: QpLayout) -> np.ndarray:
@@ -114,6 +125,8 @@ class PostureTask(Task):
         g, model = ctx.config.gains, ctx.model
         q_r, v_r, a_r = self.reference(ctx.t)
         error = q_r - model.q[7:]
-        b = (a_r + float(g.posture_kp) * error + float(g.posture_kd) * (v_r - model.v[6:])
-             + self.integral_term(ctx, error))
+        free = self.free_joints(ctx)
+        kp = np.where(free, float(g.free_posture_kp), float(g.posture_kp))
+        kd = np.where(free, float(g.free_posture_kd), float(g.posture_kd))
+        b = a_r + kp * error + kd * (v_r - model.v[6:]) + self.integral_term(ctx, error, free)
         return CostTerm(self._cols, self._ones, b, self.joint_weights(ctx), diagonal=True)
