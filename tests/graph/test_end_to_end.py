@@ -6,10 +6,15 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
+from collections import Counter
 
 import pytest
 
+from escher_core import paths, topics
+from escher_core.bag.reader import read_messages
 from escher_core.locomotion.report import POSITION_TOLERANCE, YAW_TOLERANCE
+from escher_core.model import names
 from tests.graph.support import domain, ros_env
 
 pytestmark = [pytest.mark.dds, pytest.mark.slow]
@@ -76,3 +81,37 @@ def test_walking_in_from_1_m_back_then_estimating_lands_in_the_same_window():
     assert result["success"] and not result["fell"]
     assert WINDOW[0] <= result["mu_s_estimate"] <= WINDOW[1]
     assert result["controller_mu_after"] == pytest.approx(result["mu_s_estimate"], abs=1e-12)
+
+
+
+def frame_ids(msg, found: set[str]) -> None:
+    """Every header.frame_id and child_frame_id in `msg` (a deserialized bag message), nested ones too."""
+    for name in getattr(msg, "__dataclass_fields__", ()):
+        value = getattr(msg, name)
+        if name in ("frame_id", "child_frame_id") and isinstance(value, str):
+            found.add(value)
+        elif isinstance(value, (list, tuple)):
+            for item in value:
+                frame_ids(item, found)
+        elif hasattr(value, "__dataclass_fields__"):
+            frame_ids(value, found)
+
+
+def test_every_frame_id_in_the_recorded_bag_is_a_link_of_the_urdf(recorded):
+    """Issue 17: frames on the wire are URDF links (or the world frame), so tf and visualisers place
+    them; an empty frame_id is a header that names no frame (JointState, MotionState)."""
+    _, folder = recorded
+    links = {e.get("name") for e in ET.parse(paths.robot_description("escher.urdf")).getroot().iter("link")}
+    seen, per_topic = {}, Counter()
+    for topic, _, msg in read_messages(folder / "run"):
+        if per_topic[topic] >= 50:          # the first 50 of each topic: a run's frames do not change
+            continue
+        per_topic[topic] += 1
+        found: set[str] = set()
+        frame_ids(msg, found)
+        for f in found:
+            seen.setdefault(f, topic)
+    assert per_topic["/" + topics.TF] > 0 and per_topic["/" + topics.TF_STATIC] > 0, per_topic
+    strays = {f: t for f, t in seen.items() if f not in links | {names.WORLD_FRAME, ""}}
+    assert not strays, f"frame ids that are no link of escher.urdf (frame: first topic): {strays}"
+    assert {"l_ankle_ft", "r_ankle_ft", "pelvis_imu", "pelvis"} <= set(seen), seen

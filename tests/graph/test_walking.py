@@ -24,7 +24,9 @@ from tests.graph.support import domain, ros_env
 pytestmark = [pytest.mark.dds, pytest.mark.slow]
 DOMAIN = domain("walking")
 FIGURES = ("steps", "distance_m", "duration_s", "mean_speed_mps", "final_position_error_m", "final_yaw_error_deg",
-           "arm_max_error_deg", "fell")
+           "arm_max_error_deg", "fell", "base_velocity_rms_error_mps", "base_final_position_error_m")
+BASE_VELOCITY_RMS = 0.05        # m/s, issue 15: the base estimate while walking 2 m
+BASE_DRIFT = 0.02               # of the distance walked, issue 15
 
 
 @pytest.fixture(scope="module")
@@ -75,6 +77,10 @@ def test_walks_2_m_forward_at_a_quarter_metre_per_second(walking):
     done = [s.steps_done for s in mine]
     assert done == sorted(done) and done[-1] == r["steps"] == mine[-1].steps_planned
     assert mine[-1].code == MotionState.WALK_DONE and mine[-1].behavior == "walk"
+    # the controller walked on the state estimator's base (realistic sensors): its error against the truth
+    assert r["base_samples"] >= 0.9 * r["duration_s"] * 100, r    # the truth comes at ground_truth_rate 100 Hz
+    assert r["base_velocity_rms_error_mps"] <= BASE_VELOCITY_RMS, r
+    assert r["base_final_position_error_m"] <= BASE_DRIFT * r["distance_m"], r
 
 
 @pytest.mark.parametrize("goal", ["turn", "sidestep"])

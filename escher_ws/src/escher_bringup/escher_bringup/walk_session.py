@@ -133,6 +133,7 @@ class WalkSession:
             out["fell"], out["success"] = True, False
         if pushed:
             out["push"] = pushed
+        out.update(self.watch.base_estimate_error(status.start_time, t_end))     # issue 15: walking on the estimate
         if self.arm_target is not None:
             out["arm_max_error_deg"] = self._arm_error(status.start_time, t_end)
         if plot and done:

@@ -1,7 +1,8 @@
 """What a command watches of a walk over DDS, for its report and its plot (never a node's input):
-the controller's status every tick (the CoM, DCM and VRP and their references), the joint states
-and the true floating base (ground_truth/pelvis/odom: the simulator's, for this report only), and
-the footstep plan the motion manager sent.
+the controller's status every tick (the CoM, DCM and VRP and their references), the joint states,
+the base estimate (pelvis/odom, the state estimator's) and the true floating base
+(ground_truth/pelvis/odom: the simulator's, for this report only), and the footstep plan the
+motion manager sent.
 
 The 1 kHz topics are taken raw on a wait-set thread (escher_ros.intake) and read afterwards, so
 watching costs the graph little. Times s of sim time, lengths m, angles rad, world frame.
@@ -36,11 +37,12 @@ class WalkWatch:
         group = TakenByCaller()
         self.subs = {name: node.create_subscription(kind, name, taken_by_intake, RELIABLE_DEPTH, callback_group=group)
                      for name, kind in ((topics.CONTROLLER_STATUS, ControllerStatus), (topics.JOINT_STATES, JointState),
-                                        (topics.GROUND_TRUTH_ODOMETRY, Odometry))}
+                                        (topics.GROUND_TRUTH_ODOMETRY, Odometry), (topics.ODOMETRY, Odometry))}
         self._resolved = {sub.topic_name: name for name, sub in self.subs.items()}
         self.status: list[bytes] = []
         self.latest: dict[str, bytes] = {}
-        self.history: dict[str, list[bytes]] = {topics.JOINT_STATES: [], topics.GROUND_TRUTH_ODOMETRY: []}
+        self.history: dict[str, list[bytes]] = {topics.JOINT_STATES: [], topics.GROUND_TRUTH_ODOMETRY: [],
+                                                topics.ODOMETRY: []}
         self.recording = False          # keep the joint states and the true base (during a walk)
         self.lock = threading.Lock()
         self.plans: list[FootstepPlan] = []
@@ -117,6 +119,23 @@ class WalkWatch:
             p, R = self.model.frame_placement(names.CONTACT_FRAMES[names.foot(side)])
             feet[side] = Footstep(side, float(p[0]), float(p[1]), yaw_of(R), float(p[2]))
         return Pose2D(float(q[0]), float(q[1]), yaw_of(quat_to_matrix(q[3:7]))), float(q[2]), Stance(feet)
+
+    def base_estimate_error(self, t0: float, t1: float) -> dict:
+        """The base estimate against the truth over [t0, t1] s (same stamps): rms of the pelvis
+        velocity error (m/s, world) and the position error at the last common stamp (m)."""
+        with self.lock:
+            est, truth = list(self.history[topics.ODOMETRY]), list(self.history[topics.GROUND_TRUTH_ODOMETRY])
+        true_at = {messages.cdr_header_stamp_nanoseconds(d): d for d in truth}
+        dv, last = [], math.nan
+        for data in est:
+            ns = messages.cdr_header_stamp_nanoseconds(data)
+            if not t0 <= ns * 1e-9 <= t1 or ns not in true_at:
+                continue
+            e, g = deserialize_message(data, Odometry), deserialize_message(true_at[ns], Odometry)
+            dv.append(messages.vector3(e.twist.twist.linear) - messages.vector3(g.twist.twist.linear))
+            last = float(np.linalg.norm(messages.vector3(e.pose.pose.position) - messages.vector3(g.pose.pose.position)))
+        rms = float(np.sqrt(np.mean(np.sum(np.square(dv), axis=1)))) if dv else math.nan
+        return {"base_velocity_rms_error_mps": rms, "base_final_position_error_m": last, "base_samples": len(dv)}
 
     # ------------------------------------------------------------------ the plot
     def series(self, t0: float, t1: float, every: int = 5) -> WalkSeries:

@@ -161,6 +161,7 @@ def run(args: argparse.Namespace) -> int:
 def walk_in(client, graph, distance: float) -> dict:
     """Walk `distance` m forward to the standing spot behind the box (the robot started that far
     back), then stand: its walk report (ground truth, for this report only)."""
+    from escher_bringup.client import GraphError
     from escher_bringup.walk_session import WalkSession
 
     session = WalkSession(client, graph)
