@@ -101,7 +101,9 @@ def tsid_setup(ctrl, q0: np.ndarray) -> dict:
             force_ref=hand_task.wrench if ref else None,
             force_weights=np.array([w.hand_wrench] * 3 + [w.hand_torque] * 3) * (hand_task.scale if ref else 0),
             w_force=1.0 if ref else w.lambda_rho))
-    jw = ctrl.tasks["posture"].joint_weights(TaskContext(m, ctrl.qp.layout, 0.0, cfg, ctrl.contacts))
+    ctx = TaskContext(m, ctrl.qp.layout, 0.0, cfg, ctrl.contacts)
+    jw = ctrl.tasks["posture"].joint_weights(ctx)
+    free = ctrl.tasks["posture"].free_joints(ctx)       # escher's free arms and neck: their own gains
     return dict(
         urdf=str(m.urdf_path), package_dir=str(m.urdf_path.parent), joint_names=list(m.joint_names),
         q0=q0, contacts=contacts, com_ref=ctrl.com_reference, pelvis_rotation=ctrl.tasks["pelvis_orientation"].rotation_ref,
@@ -111,7 +113,8 @@ def tsid_setup(ctrl, q0: np.ndarray) -> dict:
         weights=dict(com=w.momentum_linear, am=w.momentum_angular / m.mass ** 2, pelvis=w.pelvis_orientation,
                      posture_high=w.posture, posture_low=w.posture_legs),
         gains=dict(com_kp=omega * k, com_kd=omega + k, am_kd=g.angular_momentum_kd, pelvis_kp=g.pelvis_kp,
-                   pelvis_kd=g.pelvis_kd, posture_kp=g.posture_kp, posture_kd=g.posture_kd,
+                   pelvis_kd=g.pelvis_kd, posture_kp=np.where(free, g.free_posture_kp, g.posture_kp),
+                   posture_kd=np.where(free, g.free_posture_kd, g.posture_kd),
                    contact_kd=g.contact_kd))
 
 
@@ -127,6 +130,7 @@ def compare(loop, blocks: int, block_ticks: int) -> dict:
         closed, esc, esc_cpu, ts, ts_cpu, tau_diff, normals, fails = [], [], [], [], [], [], {}, 0
         for _ in range(blocks):
             states, taus = [], []
+            integral = ctrl.tasks["posture"].integral_state()      # the replay starts from the block's
             for _ in range(block_ticks):
                 st = world.state()
                 t0 = time.perf_counter()
@@ -135,6 +139,7 @@ def compare(loop, blocks: int, block_ticks: int) -> dict:
                 states.append((st.time, st.q, st.v))
                 taus.append(res.tau)
                 world.step(res.tau)
+            ctrl.tasks["posture"].set_integral_state(integral)
             for (t, q, v), tau in zip(states, taus):     # the replay: the same answer, timed alone
                 t0, c0 = time.perf_counter(), time.thread_time()
                 res = ctrl.step(q, v, t)

@@ -77,8 +77,8 @@ def build(s: dict):
         if not mask.any():
             continue
         posture = tsid.TaskJointPosture(f"posture_{level}", robot)
-        posture.setKp(g["posture_kp"] * np.ones(robot.na))
-        posture.setKd(g["posture_kd"] * np.ones(robot.na))
+        posture.setKp(np.asarray(g["posture_kp"], dtype=float)[user_of_pin])      # per joint (free arms stiffer)
+        posture.setKd(np.asarray(g["posture_kd"], dtype=float)[user_of_pin])
         posture.setMask(mask)
         posture.setReference(tsid.TrajectoryEuclidianConstant(
             f"posture_ref_{level}", np.asarray(s["q_posture"], dtype=float)[user_of_pin]).computeNext())

@@ -118,6 +118,13 @@ class PostureTask(Task):
             self.integral[free] = np.clip(self.integral[free] + error[free] * dt, -limit / ki, limit / ki)
         return ki * self.integral
 
+    def integral_state(self) -> tuple[np.ndarray, float | None]:
+        """The integral (rad s) and the time of its last tick (s): what a replay of ticks restores."""
+        return self.integral.copy(), self._t_last
+
+    def set_integral_state(self, state: tuple[np.ndarray, float | None]) -> None:
+        self.integral, self._t_last = np.array(state[0], dtype=float), state[1]
+
     def columns(self, layout: QpLayout) -> np.ndarray:
         return self._cols
 
