@@ -12,9 +12,9 @@ A free arm (no loaded contact, not released) and a free neck are servoed harder:
 gains.free_posture_kp / free_posture_kd plus an integral term Ki * integral of (q_ref - q) dt
 (gains.posture_ki, clamped to gains.posture_integral_limit, rad/s^2). The controller's model is not
 the robot's (link masses and centres of mass are off by percents), and on the light forearm, wrist
-and finger joints the base gains (the legs' and torso's) leave tens of degrees of error under that model error (the
-walk_manipulate arm: 47 deg at Kp 100 without the integral). A group that is not free forgets its
-integral and goes back to the base gains."""
+and finger joints the base gains (the legs' and torso's) leave tens of degrees of error under that
+model error (the walk_manipulate arm: 47 deg at Kp 100 without the integral). A group that is not
+free forgets its integral and goes back to the base gains."""
 from __future__ import annotations
 
 import numpy as np
