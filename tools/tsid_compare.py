@@ -103,7 +103,7 @@ def tsid_setup(ctrl, q0: np.ndarray) -> dict:
             w_force=1.0 if ref else w.lambda_rho))
     ctx = TaskContext(m, ctrl.qp.layout, 0.0, cfg, ctrl.contacts)
     jw = ctrl.tasks["posture"].joint_weights(ctx)
-    free = ctrl.tasks["posture"].free_joints(ctx)       # escher's free arms and neck: their own gains
+    posture_kp, posture_kd, _ = ctrl.tasks["posture"].gains(ctx)     # per joint: free arms and neck stiffer
     return dict(
         urdf=str(m.urdf_path), package_dir=str(m.urdf_path.parent), joint_names=list(m.joint_names),
         q0=q0, contacts=contacts, com_ref=ctrl.com_reference, pelvis_rotation=ctrl.tasks["pelvis_orientation"].rotation_ref,
@@ -113,8 +113,7 @@ def tsid_setup(ctrl, q0: np.ndarray) -> dict:
         weights=dict(com=w.momentum_linear, am=w.momentum_angular / m.mass ** 2, pelvis=w.pelvis_orientation,
                      posture_high=w.posture, posture_low=w.posture_legs),
         gains=dict(com_kp=omega * k, com_kd=omega + k, am_kd=g.angular_momentum_kd, pelvis_kp=g.pelvis_kp,
-                   pelvis_kd=g.pelvis_kd, posture_kp=np.where(free, g.free_posture_kp, g.posture_kp),
-                   posture_kd=np.where(free, g.free_posture_kd, g.posture_kd),
+                   pelvis_kd=g.pelvis_kd, posture_kp=posture_kp, posture_kd=posture_kd,
                    contact_kd=g.contact_kd))
 
 

@@ -83,7 +83,6 @@ def test_walking_in_from_1_m_back_then_estimating_lands_in_the_same_window():
     assert result["controller_mu_after"] == pytest.approx(result["mu_s_estimate"], abs=1e-12)
 
 
-
 def frame_ids(msg, found: set[str]) -> None:
     """Every header.frame_id and child_frame_id in `msg` (a deserialized bag message), nested ones too."""
     for name in getattr(msg, "__dataclass_fields__", ()):

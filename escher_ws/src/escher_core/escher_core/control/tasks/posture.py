@@ -101,6 +101,15 @@ class PostureTask(Task):
                 free |= mask
         return free
 
+    def gains(self, ctx: TaskContext) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(Kp 1/s^2, Kd 1/s, free mask) per joint: the free groups' gains on their joints, the base
+        gains elsewhere."""
+        g = ctx.config.gains
+        free = self.free_joints(ctx)
+        kp = np.where(free, float(g.free_posture_kp), float(g.posture_kp))
+        kd = np.where(free, float(g.free_posture_kd), float(g.posture_kd))
+        return kp, kd, free
+
     def integral_term(self, ctx: TaskContext, error: np.ndarray, free: np.ndarray) -> np.ndarray:
         """Ki * (integral of error dt) on the free joints (rad/s^2), each clamped to
         +-gains.posture_integral_limit; the integral advances by the time since the last tick, and
@@ -129,11 +138,9 @@ class PostureTask(Task):
         return self._cols
 
     def term(self, ctx: TaskContext) -> CostTerm:
-        g, model = ctx.config.gains, ctx.model
+        model = ctx.model
         q_r, v_r, a_r = self.reference(ctx.t)
         error = q_r - model.q[7:]
-        free = self.free_joints(ctx)
-        kp = np.where(free, float(g.free_posture_kp), float(g.posture_kp))
-        kd = np.where(free, float(g.free_posture_kd), float(g.posture_kd))
+        kp, kd, free = self.gains(ctx)
         b = a_r + kp * error + kd * (v_r - model.v[6:]) + self.integral_term(ctx, error, free)
         return CostTerm(self._cols, self._ones, b, self.joint_weights(ctx), diagonal=True)
