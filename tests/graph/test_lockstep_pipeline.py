@@ -18,7 +18,9 @@ pytestmark = pytest.mark.dds
 DOMAIN = domain("lockstep_pipeline")
 TIMEOUT = 0.5          # s of wall time, the comms manager's command_timeout here
 TICK = 1e-3            # s, one physics and control tick (1 kHz)
-STOP = 2.0             # s of sim time: the stand-in answers the states stamped before it, then falls silent
+STOP = 2.0             # s of sim time after the first state it answers: the stand-in answers the states
+                       # stamped before that, then falls silent (the sim free-runs in joint hold until the
+                       # first answer, so how far it got by then depends on the machine's load)
 
 
 def stamp_of(msg) -> float:
@@ -30,11 +32,14 @@ def test_a_silent_controller_is_waited_for_and_dropped_once_its_publisher_has_go
         with Probe(DOMAIN) as probe:
             joints: list[JointState] = []
             answered: list[float] = []
+            stop: list[float] = []
             pub = probe.node.create_publisher(JointState, topics.EFFORT_COMMANDS, 10)
 
             def on_joints(msg: JointState) -> None:
                 joints.append(msg)
-                if stamp_of(msg) < STOP - TICK / 2:   # a controller stand-in: zero efforts, the state's stamp
+                if not stop:
+                    stop.append(stamp_of(msg) + STOP)
+                if stamp_of(msg) < stop[0] - TICK / 2:   # a controller stand-in: zero efforts, the state's stamp
                     cmd = JointState(name=list(msg.name), effort=[0.0] * len(msg.name))
                     cmd.header.stamp = msg.header.stamp
                     pub.publish(cmd)
@@ -42,7 +47,7 @@ def test_a_silent_controller_is_waited_for_and_dropped_once_its_publisher_has_go
 
             probe.node.create_subscription(JointState, topics.JOINT_STATES, on_joints,
                                            QoSProfile(depth=2000, reliability=ReliabilityPolicy.RELIABLE))
-            assert probe.spin_until(lambda: answered and answered[-1] > STOP - 1.5 * TICK, 120), comms.output()
+            assert probe.spin_until(lambda: answered and answered[-1] > stop[0] - 1.5 * TICK, 120), comms.output()
             assert "controller connected" in comms.output()
             last = answered[-1]
             # silent for 3 command_timeouts, publisher still matched: waited for, not dropped

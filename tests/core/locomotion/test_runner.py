@@ -83,3 +83,23 @@ def test_no_walk_without_the_controller_balancing_or_without_steps(ctrl, standin
     ctrl.deactivate()
     s = runner.tick(ctrl, t0, FORCES)
     assert s.state == WalkState.FAILED and "joint hold" in s.message and not runner.walking
+
+
+def test_a_walk_requested_while_the_controller_takes_over_waits_one_tick(ctrl, standing_state):
+    """The plan arrives in the tick the handover activates the controller: it starts at the next
+    tick instead of being aborted; without a takeover it is aborted."""
+    t0 = standing_state[2]
+    runner = WalkRunner()
+    runner.request(WalkRequest(4, _steps(ctrl), t0))
+    q, v, _ = standing_state
+    ctrl.deactivate()
+    s = runner.controller_inactive(ctrl, taking_over=True)
+    assert s.state == WalkState.WAITING and runner.pending is not None
+    ctrl.activate(q, v, t0)
+    s = runner.tick(ctrl, t0 + 0.001, FORCES)
+    assert s.state == WalkState.WALKING and s.plan_id == 4
+    s = runner.controller_inactive(ctrl, taking_over=True)      # a running walk is never kept
+    assert s.state == WalkState.FAILED and "joint hold" in s.message and not runner.walking
+    runner.request(WalkRequest(5, _steps(ctrl), t0))
+    s = runner.controller_inactive(ctrl, taking_over=False)
+    assert s.state == WalkState.FAILED and "joint hold" in s.message and runner.pending is None

@@ -11,7 +11,9 @@ and steps the physics from t_k to t_(k+1) with it: one control period of latency
 robot, which lets the controller compute tick k while the physics steps (a pipeline, not a serial
 chain), and a run stays deterministic because the wait is for that one command. Until a controller
 has sent a valid command, or while joint hold is forced, the robot is held by joint PD to the
-nominal stance (stand-prep) and the loop does not wait. In lockstep a slow controller is waited
+nominal stance (stand-prep) and the loop does not wait (so a slow controller may miss states then:
+once it commands, a command answering a later tick than the awaited one means it never got that
+one, and the later command drives the step instead of a stall). In lockstep a slow controller is waited
 for; one whose command publisher has gone is dropped after `command_timeout` s (wall time), one
 that is matched but silent for STALL_TIMEOUTS times that, and the robot goes back to joint hold.
 
@@ -301,6 +303,9 @@ class CommsManager(Node):
             self.poll_commands()
             if stamp_ns in self.pending:
                 return self.pending.pop(stamp_ns)
+            skipped = self.answer_after(stamp_ns)
+            if skipped is not None:
+                return skipped
             if self.forced_hold or not self.controller_active:
                 return None
             silent = time.monotonic() - self.last_command_wall
@@ -317,6 +322,21 @@ class CommsManager(Node):
                                        "(lockstep: a slow controller is waited for)")
             self.command_waiter.wait(min(max(timeout, 0.0), 0.01))   # short slices: rclpy.ok() stays watched
         return None
+
+    def answer_after(self, stamp_ns: int) -> np.ndarray | None:
+        """The command answering the first tick after `stamp_ns`, if one has come (it stays pending:
+        it answers that later tick too). A controller answers its ticks in order, so such a command
+        means it never got `stamp_ns`: while the loop free-ran in joint hold, a reliable keep-last
+        writer can overwrite states a slow reader had not taken yet, and waiting for that tick's
+        answer would stall the loop until the controller is dropped."""
+        later = [k for k in self.pending if k > stamp_ns]
+        if not later:
+            return None
+        first = min(later)
+        self.get_logger().info(f"no command will answer t = {stamp_ns * 1e-9:.3f} s (the controller never got "
+                               f"that state): the one answering t = {first * 1e-9:.3f} s drives the step",
+                               throttle_duration_sec=1.0)
+        return self.pending[first]
 
     def destroy_node(self) -> None:
         self.command_waiter.destroy()

@@ -40,7 +40,6 @@ from __future__ import annotations
 
 import functools
 import sys
-import threading
 
 import numpy as np
 import rclpy
@@ -58,7 +57,7 @@ from escher_core.control.handover import Handover
 from escher_core.model import names
 from escher_core.stamps import StampGroups
 from escher_ros.conversions import fill_vector, fill_wrench
-from escher_ros.intake import IntakeThread, TakenByCaller, serialized, taken_by_intake
+from escher_ros.intake import CallbackFirstLock, IntakeThread, TakenByCaller, serialized, taken_by_intake
 from escher_ros.node_main import run_node
 from escher_ros.parameters import NodeParameters
 
@@ -92,7 +91,7 @@ class MomentumControllerNode(Node):
         self.pub_status = self.create_publisher(ControllerStatus, private(topics.CONTROLLER_STATUS), RELIABLE)
         # the 1 kHz inputs are taken on the intake thread, which runs the tick (escher_ros.intake:
         # no executor cost per message); the rest arrive through the executor, under the same lock
-        self.lock = threading.Lock()
+        self.lock = CallbackFirstLock()
         direct = TakenByCaller()
         self.odom_sub = self.create_subscription(Odometry, topics.ODOMETRY, taken_by_intake, RELIABLE,
                                                  callback_group=direct)
@@ -107,7 +106,7 @@ class MomentumControllerNode(Node):
         # walking (the motion manager's footstep plans, run tick by tick) and teleoperation inputs
         self.walk = WalkBridge(self, locked, ankles)
         self.teleop = TeleopBridge(self, locked)
-        self.intake = IntakeThread(self, fast, locked(self.on_fast_message), name="controller tick",
+        self.intake = IntakeThread(self, fast, self.on_fast_message, name="controller tick", lock=self.lock,
                                    raw=self.walk.is_ankle,
                                    consequence="no more commands (the comms manager falls back to joint hold)")
         self.create_subscription(ContactSet, topics.CONTACT_SET, locked(self.on_contact_set), LATCHED)
@@ -225,7 +224,7 @@ class MomentumControllerNode(Node):
         state = self._state(js, odom)
         if state is None:
             return
-        self.walk.tick(self.ctrl, t)
+        self.walk.tick(self.ctrl, t, self.handover.will_control(self.ctrl, t))
         try:
             command = self.handover.command(self.ctrl, *state, t)
         except ValueError as err:     # malformed state: say so, send nothing for it

@@ -80,14 +80,15 @@ class WalkBridge:
                 out[names.SIDE_OF[foot]] = float(deserialize_message(data, WrenchStamped).wrench.force.z)
         return out
 
-    def tick(self, ctrl, t: float) -> None:
-        """Before the controller's step at sim time t (s)."""
+    def tick(self, ctrl, t: float, taking_over: bool = False) -> None:
+        """Before the controller's step at sim time t (s). taking_over: the handover activates
+        `ctrl` in this tick (a plan that has not started then starts at the next tick)."""
         runner = self.runner
         busy = runner.walking or runner.status.state == WalkState.WAITING
         if not busy:
             return
         if not ctrl.active:
-            status = runner.abort(ctrl, "the controller is not balancing (joint hold)")
+            status = runner.controller_inactive(ctrl, taking_over)
         else:
             try:
                 due = runner.walking or t + 1e-9 >= runner.pending.start_time

@@ -42,7 +42,7 @@ from escher_core.friction.ticks import TickAssembler
 from escher_core.model.robot_model import RobotModel
 from escher_friction.estimate_message import fill_estimate
 from escher_ros.conversions import fill_vector, stamped
-from escher_ros.intake import IntakeThread, TakenByCaller, taken_by_intake
+from escher_ros.intake import CallbackFirstLock, IntakeThread, TakenByCaller, taken_by_intake
 from escher_ros.node_main import run_node
 from escher_ros.parameters import NodeParameters
 
@@ -61,7 +61,7 @@ class FrictionEstimator(Node):
         self.model = RobotModel()
         self.assembler = TickAssembler(self.model.joint_names, horizon_ns=int(config.tick_horizon * 1e9),
                                        namespace=self.get_namespace())
-        self.lock = threading.Lock()
+        self.lock = CallbackFirstLock()   # the intake thread takes it with lock.intake()
         self.lifecycle = EstimationLifecycle(self.model)
         self.finished = threading.Event()
         self.started = threading.Event()     # the run has its start tick (t0)
@@ -108,7 +108,7 @@ class FrictionEstimator(Node):
     # --- inputs (on the intake thread) ------------------------------------------------------
     def on_message(self, topic: str, msg) -> None:
         if topic == self.state_topic:
-            with self.lock:
+            with self.lock.intake():
                 self.lifecycle.on_contact_state(ContactState(msg.behavior, tuple(msg.contacts), msg.message))
         else:
             self.on_sensor(topic, msg)
@@ -128,7 +128,7 @@ class FrictionEstimator(Node):
             self.assembler.skip_through(self.newest_raw_ns)
             self.newest_raw_ns = -1
         ticks = self.assembler.add(topic, msg)
-        with self.lock:
+        with self.lock.intake():
             self.latest_tick_time = ticks[-1].t if ticks else self.latest_tick_time
             if not self.lifecycle.active:
                 return

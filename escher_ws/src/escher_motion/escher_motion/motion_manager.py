@@ -25,7 +25,6 @@ Parameters: config/motion_manager.yaml (use_sim_time defaults to true).
 from __future__ import annotations
 
 import sys
-import threading
 from pathlib import Path
 
 from escher_interfaces.msg import ContactSet, HandWrenchSetpoint, MotionState
@@ -49,7 +48,7 @@ from escher_core.motion.teleop import TeleopConfig
 from escher_core.motion.walking import WalkingConfig
 from escher_core.support.body import SupportBody
 from escher_ros.conversions import fill_vector, time_from_seconds
-from escher_ros.intake import IntakeThread, TakenByCaller, serialized, taken_by_intake
+from escher_ros.intake import CallbackFirstLock, IntakeThread, TakenByCaller, serialized, taken_by_intake
 from escher_ros.node_main import run_node
 from escher_ros.parameters import NodeParameters
 from escher_ros.remote_parameters import RemoteParameters
@@ -91,14 +90,14 @@ class MotionManagerNode(Node):
         self.pub_region = self.create_publisher(PolygonStamped, private(topics.SUPPORT_REGION), latched())
         # the 1 kHz sensors are taken on the intake thread, which runs the tick (escher_ros.intake:
         # no executor cost per message); the services run in the executor, under the same lock
-        self.lock = threading.Lock()
+        self.lock = CallbackFirstLock()
         direct = TakenByCaller()
         self.joints_sub = self.create_subscription(JointState, topics.JOINT_STATES, taken_by_intake, SENSOR_QOS,
                                                    callback_group=direct)
         sensors = [self.joints_sub,
                    self.create_subscription(Odometry, topics.ODOMETRY, taken_by_intake, SENSOR_QOS,
                                             callback_group=direct)]
-        self.intake = IntakeThread(self, sensors, serialized(self.lock, self.on_sensor),
+        self.intake = IntakeThread(self, sensors, self.on_sensor, lock=self.lock,
                                    name="motion manager tick", raw=lambda _topic: True,
                                    consequence="the state machines no longer see the robot")
         self.create_service(SetBehavior, private(topics.SET_BEHAVIOR), serialized(self.lock, self.on_set_behavior))

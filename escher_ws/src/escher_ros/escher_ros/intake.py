@@ -5,12 +5,13 @@ wait set over every entity of the node each time), too much for five sensor topi
 node that must see every sensor message therefore puts those subscriptions in a `TakenByCaller`
 group, which the executor never waits on or runs, and takes them itself: `ReadyWaiter.wait()`
 blocks until one has a message, `take()` returns it. `IntakeThread` does both on its own thread;
-`serialized()` puts the executor's callbacks under the same lock as the thread's work.
+`serialized()` puts the executor's callbacks under the same `CallbackFirstLock` as the thread's work.
 """
 from __future__ import annotations
 
 import contextlib
 import threading
+import time
 from collections.abc import Callable, Sequence
 
 import rclpy
@@ -37,7 +38,44 @@ def taken_by_intake(_msg) -> None:
     """The callback of a subscription in a TakenByCaller group: never called (its owner takes)."""
 
 
-def serialized(lock: threading.Lock, callback: Callable) -> Callable:
+class CallbackFirstLock:
+    """The lock between a node's IntakeThread and its executor's callbacks, fair to the callbacks.
+
+    With a plain Lock a backlogged intake thread starves them: it releases and retakes the lock
+    without giving up the GIL, so a callback woken by the release finds it taken again. That is
+    the case while the sim free-runs (the robot in joint hold: the comms manager does not wait
+    for a command), when a motion manager's controller_active could wait seconds of sim time. Here
+    a callback (`with lock:`) that is waiting goes before the intake's next message
+    (`with lock.intake():`), which waits at most one message's work."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._count = threading.Lock()
+        self._waiting = 0           # callbacks waiting for the lock
+
+    def __enter__(self) -> CallbackFirstLock:
+        with self._count:
+            self._waiting += 1
+        try:
+            self._lock.acquire()
+        finally:
+            with self._count:
+                self._waiting -= 1
+        return self
+
+    def __exit__(self, *_exc) -> None:
+        self._lock.release()
+
+    @contextlib.contextmanager
+    def intake(self):
+        """The intake thread's side: after any waiting callback."""
+        while self._waiting:
+            time.sleep(50e-6)
+        with self._lock:
+            yield
+
+
+def serialized(lock: CallbackFirstLock, callback: Callable) -> Callable:
     """`callback` (a subscription's or service's) run under `lock`: for a node whose tick runs on
     an IntakeThread while the executor serves its other subscriptions and services."""
     def run(*args):
@@ -100,13 +138,16 @@ class IntakeThread:
     An exception in `handle` stops the thread: it is logged as "`name` stopped: ...; `consequence`"
     (unless rclpy is already shut down, which is how a shutdown ends a wait) and passed to
     `on_error(exc)` if given. `raw(topic)`, if given, is asked before each take: True hands
-    `handle` the serialized bytes.
+    `handle` the serialized bytes. With `lock`, each `handle` runs under `lock.intake()` (after
+    any executor callback waiting for it).
     """
 
     def __init__(self, node: Node, subscriptions: Sequence, handle: Callable[[str, object], None],
                  on_error: Callable[[BaseException], None] | None = None, name: str = "intake",
-                 raw: Callable[[str], bool] | None = None, consequence: str = "") -> None:
+                 raw: Callable[[str], bool] | None = None, consequence: str = "",
+                 lock: CallbackFirstLock | None = None) -> None:
         self.subscriptions = list(subscriptions)
+        self.lock = lock
         self.node, self.name, self.consequence = node, name, consequence
         self.handle, self.on_error = handle, on_error
         self.raw = raw or (lambda _topic: False)
@@ -135,7 +176,11 @@ class IntakeThread:
                         if msg is None:
                             pending.remove(sub)
                             continue
-                        self.handle(sub.topic_name, msg)
+                        if self.lock is None:
+                            self.handle(sub.topic_name, msg)
+                            continue
+                        with self.lock.intake():
+                            self.handle(sub.topic_name, msg)
         except BaseException as err:  # noqa: BLE001 - logged here; the owner decides the rest
             if rclpy.ok():
                 self.node.get_logger().error(f"{self.name} stopped: {type(err).__name__}: {err}"

@@ -22,9 +22,7 @@ Parameters: config/state_estimator.yaml (the start pose, the filter's noise mode
 """
 from __future__ import annotations
 
-import functools
 import sys
-import threading
 
 import numpy as np
 from escher_interfaces.msg import ContactSet
@@ -40,7 +38,7 @@ from escher_core.model import names
 from escher_core.stamps import StampGroups
 from escher_core.state import BaseEstimate, BaseStateEstimator, EstimatorConfig
 from escher_ros.conversions import fill_quaternion, fill_vector, time_from_ns
-from escher_ros.intake import IntakeThread, TakenByCaller, serialized, taken_by_intake
+from escher_ros.intake import CallbackFirstLock, IntakeThread, TakenByCaller, serialized, taken_by_intake
 from escher_ros.node_main import run_node
 from escher_ros.parameters import NodeParameters
 
@@ -64,7 +62,7 @@ class StateEstimatorNode(Node):
                                             initial_yaw=p["initial_yaw"], ground_height=p["ground_height"])
         self.joint_order = messages.JointOrder(self.estimator.kin.model.joint_names)
         self.contact_set: frozenset[str] | None = None
-        self.lock = threading.Lock()
+        self.lock = CallbackFirstLock()
         direct = TakenByCaller()
         subs = [self.create_subscription(msg_type, topic, taken_by_intake, SENSOR_QOS, callback_group=direct)
                 for topic, (_, msg_type) in INPUTS.items()]
@@ -73,7 +71,7 @@ class StateEstimatorNode(Node):
         self.pub_odom = self.create_publisher(Odometry, topics.ODOMETRY, ODOM_QOS)
         self.msg = Odometry(header=Header(frame_id=names.WORLD_FRAME), child_frame_id=names.BASE_FRAME)
         self.create_subscription(ContactSet, topics.CONTACT_SET, serialized(self.lock, self.on_contact_set), LATCHED)
-        self.intake = IntakeThread(self, subs, functools.partial(serialized, self.lock)(self.on_message),
+        self.intake = IntakeThread(self, subs, self.on_message, lock=self.lock,
                                    name="state estimator tick", consequence="no more base estimates")
         self.intake.start()
         self.get_logger().info(f"state estimator ready: the base estimate starts once the robot stands still "

@@ -76,12 +76,16 @@ class Handover:
         waited = (self.wall_clock() - self.start_wall) >= self.config.settle_wall_time
         return waited and t - self.first_stamp >= self.config.settle_time
 
+    def will_control(self, ctrl, t: float) -> bool:
+        """Will `command` at sim time t (s) run `ctrl` (a MomentumController) rather than hold?"""
+        return self.wants_control(t, any(c.active for c in ctrl.contacts.values()))
+
     def command(self, ctrl, q, v, t: float) -> Command:
         """One joint state (q, v at sim time t) through `ctrl` (a MomentumController).
 
         A malformed state raises ValueError (send nothing for it); any other failure of the
         controller tick gives its joint PD, flagged as a fallback, and the error."""
-        if not self.wants_control(t, any(c.active for c in ctrl.contacts.values())):
+        if not self.will_control(ctrl, t):
             event = None
             if ctrl.active:
                 ctrl.deactivate()

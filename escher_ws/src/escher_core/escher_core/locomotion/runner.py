@@ -132,6 +132,14 @@ class WalkRunner:
                                  s.t_start)
         return self.status
 
+    def controller_inactive(self, ctrl, taking_over: bool) -> WalkStatus:
+        """The controller is not balancing at this tick. A walk not started yet waits while the
+        controller is `taking_over` in this tick (it starts at the next one); otherwise the pending
+        or running walk is aborted."""
+        if taking_over and not self.walking:
+            return self.status
+        return self.abort(ctrl, "the controller is not balancing (joint hold)")
+
     def tick(self, ctrl, t: float, normal_force: dict | None = None) -> WalkStatus:
         """Before the controller's step at sim time t (s): start a due walk, advance a running one."""
         if self._pending is not None and t + 1e-9 >= self._pending.start_time:
