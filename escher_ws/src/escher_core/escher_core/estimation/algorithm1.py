@@ -44,6 +44,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from escher_core.estimation.outcome import EstimationOutcome, number as _number
+
 # sample times within this of a period end count as the end (float sums of the tick length)
 TIME_EPS = 1e-6  # s
 
@@ -75,24 +77,7 @@ class FrictionResult:
                 "measurements": [[m.t, m.f_t_desired, m.f_t, m.f_n] for m in self.measurements]}
 
 
-def _number(name: str, value, *, positive: bool = False, nonneg: bool = False,
-            optional: bool = False) -> float | None:
-    if value is None and optional:
-        return None
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(x):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    if positive and x <= 0.0:
-        raise ValueError(f"{name} must be > 0, got {value!r}")
-    if nonneg and x < 0.0:
-        raise ValueError(f"{name} must be >= 0, got {value!r}")
-    return x
-
-
-class FrictionApproximation:
+class FrictionApproximation(EstimationOutcome):
     """Algorithm 1 of the thesis. Parameters (SI): normal_force F_N,d > 0 (N), step k > 0 (N),
     period > 0 (s, default 1), hold_time >= 0 (s, default 0), max_tangential_force > 0 (N, optional),
     timeout > 0 (s, optional), t0 (s, start time of period 1), back_off (default False: the
@@ -102,6 +87,8 @@ class FrictionApproximation:
     about the kinetic friction force, so a sliding contact is not accelerated further), fine_step
     (optional, 0 < fine_step < step, N: the coarse-to-fine second pass of the module docstring).
     Bad values raise ValueError naming the argument."""
+
+    NAME = "Algorithm 1"
 
     def __init__(self, normal_force: float, step: float, period: float = 1.0,
                  hold_time: float = 0.0, max_tangential_force: float | None = None,
@@ -171,20 +158,6 @@ class FrictionApproximation:
         """F_N,d (N): the normal force to hold."""
         return self.normal_force
 
-    @property
-    def done(self) -> bool:
-        return self._result is not None
-
-    @property
-    def result(self) -> FrictionResult:
-        if self._result is None:
-            raise RuntimeError("Algorithm 1 has not finished; call update() until done")
-        return self._result
-
-    @property
-    def measurements(self) -> tuple[Measurement, ...]:
-        return tuple(self._measurements)
-
     # --- the state machine
     def update(self, t: float, f_t: float, f_n: float) -> bool:
         """Feed one sample: time t (s), measured tangential F_T and normal F_N force (N) at the
@@ -213,15 +186,6 @@ class FrictionApproximation:
                 t - self.t0 >= self.timeout - TIME_EPS:
             self._finish(t, "timeout")
         return self._result is not None
-
-    def stop(self, t: float, reason: str) -> FrictionResult:
-        """End the run now for a reason of the caller's (a safety stop, a cancel): t (s)."""
-        t = _number("t", t)
-        if not reason or not isinstance(reason, str):
-            raise ValueError(f"reason must be a non-empty string, got {reason!r}")
-        if self._result is None:
-            self._finish(t, reason)
-        return self._result
 
     def _fine_pass_fits(self) -> bool:
         """A fine pass is asked for, not run yet, and its first setpoint is within max_tangential_force."""
