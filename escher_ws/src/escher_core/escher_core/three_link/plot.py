@@ -31,7 +31,8 @@ def plot_run(run: ThreeLinkRun, path: str) -> None:
     ax.axhline(run.mu_k * run.normal_force, ls=":", color="gray",
                label=rf"$\mu_k F_N$ = {run.mu_k * run.normal_force:.4g} N")
     r = run.result
-    ax.set_title(rf"Three-link: $F_N$ = {run.normal_force:g} N, k = {run.step:g} N, "
+    setting = f"ramp {run.rate:g} N/s" if run.method == "fast" else f"k = {run.step:g} N"
+    ax.set_title(rf"Three-link: $F_N$ = {run.normal_force:g} N, {setting}, "
                  rf"$\mu_s$ = {run.mu_s:g}, estimate {r.mu_s:.4f} ({run.error_percent:+.2f}%)")
     ax.set_xlabel("time since Algorithm 1 start (s)")
     ax.set_ylabel("tangential force $F_T$ (N)")

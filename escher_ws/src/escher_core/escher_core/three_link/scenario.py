@@ -13,7 +13,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from escher_core.estimation import check_method
 from escher_core.estimation.algorithm1 import FrictionApproximation, FrictionResult
+from escher_core.estimation.fast import FastEstimation
 from escher_core.three_link.arm_model import ThreeLinkModel
 from escher_core.three_link.controller import EndEffectorForceController
 from escher_core.three_link.world import WALL_NORMAL, WALL_TANGENT, ThreeLinkWorld
@@ -22,6 +24,7 @@ PRELOAD = 1.0          # s of pure normal force before Algorithm 1 starts (rampe
 RAMP = 0.3             # s
 MAX_EXCURSION = 0.3    # m of tip travel along the wall after which the run is stopped ("workspace")
 DEFAULT_TIMEOUT = 600.0  # s of Algorithm 1 time
+FAST_RATE_PER_NEWTON = 0.5   # 1/s: the fast method's default ramp, rate = this x F_N,d (mu rises 0.5/s)
 
 # Thesis Table 5.1 (k per the text: 0.10, 0.20, 0.55 N; the table's 0.01/0.02 are misprints)
 TABLE_5_1 = tuple(
@@ -31,6 +34,9 @@ TABLE_5_1 = tuple(
         ("II", 20.0, 0.36125, 0.19125, ((0.10, 0.360), (0.20, 0.360), (0.55, 0.358))),
         ("III", 5.0, 0.30020, 0.25001, ((0.10, 0.300), (0.20, 0.280), (0.55, 0.250))))
     for k, th in ks)
+# Table 5.1's three settings (I, II, III), each once for the fast method (no step)
+FAST_TABLE = tuple({key: row[key] for key in ("simulation", "normal_force", "mu_s", "mu_k")}
+                   for row in TABLE_5_1 if row["step"] == 0.10)
 
 
 def _coefficient(name: str, value, *, positive: bool) -> float:
@@ -48,11 +54,13 @@ class ThreeLinkRun:
     mu_s: float
     mu_k: float
     normal_force: float
-    step: float
+    step: float                            # N, k ("steps"); nan for "fast"
     period: float
-    result: FrictionResult
+    result: FrictionResult                 # a FastResult for "fast"
     wall_time: float                       # s of computer time for the run
     trace: dict = field(repr=False)        # per-tick arrays: t, f_t_desired, f_t, f_n, f_t_true, ...
+    method: str = "steps"
+    rate: float = math.nan                 # N/s, the fast method's ramp
 
     @property
     def error_percent(self) -> float:
@@ -68,7 +76,17 @@ class ThreeLinkRun:
             "reason": r.reason, "normal_force": self.normal_force, "step": self.step,
             "period": self.period, "periods": len(m), "stick_limit": self.mu_s * self.normal_force,
             "max_inference_error": self.max_inference_error(), "wall_time_s": self.wall_time,
+            "method": self.method, **self._fast_summary(),
         }
+
+    def _fast_summary(self) -> dict:
+        """The fast method's extra results: mu_s_sigma, mu_k_estimate, mu_k_sigma, rate (N/s)."""
+        r = self.result
+        if self.method != "fast":
+            return {}
+        return {"mu_s_sigma": r.mu_s_sigma, "mu_k_estimate": r.mu_k, "mu_k_sigma": r.mu_k_sigma,
+                "mu_k_error_percent": (r.mu_k - self.mu_k) / self.mu_k * 100.0 if self.mu_k else math.nan,
+                "rate": self.rate}
 
     def max_inference_error(self) -> float:
         """Largest |inferred - true| force component (N) over the end-of-period measurements."""
@@ -81,19 +99,29 @@ class ThreeLinkRun:
                          np.max(np.abs(tr["f_n"][idx] - tr["f_n_true"][idx]))))
 
 
-def run_three_link(mu_s: float, mu_k: float, normal_force: float, step: float,
+def run_three_link(mu_s: float, mu_k: float, normal_force: float, step: float | None = None,
                    period: float = 1.0, hold_time: float = 0.0, timeout: float | None = None,
-                   physics_rate: float = 1000.0, fine_step: float | None = None) -> ThreeLinkRun:
-    """Simulate one Algorithm 1 run on the wall (SI units). Bad arguments raise ValueError naming
-    the argument (mu_s > 0, 0 <= mu_k <= mu_s, normal_force > 0, step > 0, period > 0,
-    0 < fine_step < step: the coarse-to-fine second pass, escher_core.estimation.algorithm1)."""
+                   physics_rate: float = 1000.0, fine_step: float | None = None,
+                   method: str = "steps", rate: float | None = None) -> ThreeLinkRun:
+    """Simulate one estimation run on the wall (SI units): method "steps" (Algorithm 1, step k
+    needed) or "fast" (escher_core.estimation.fast, the ramp at `rate` N/s, default
+    FAST_RATE_PER_NEWTON x normal_force). Bad arguments raise ValueError naming the argument
+    (mu_s > 0, 0 <= mu_k <= mu_s, normal_force > 0, step > 0, period > 0, 0 < fine_step < step:
+    the coarse-to-fine second pass, escher_core.estimation.algorithm1; rate > 0)."""
     mu_s = _coefficient("mu_s", mu_s, positive=True)
     mu_k = _coefficient("mu_k", mu_k, positive=False)
     if mu_k > mu_s:
         raise ValueError(f"mu_k ({mu_k}) must not exceed mu_s ({mu_s})")
-    est = FrictionApproximation(normal_force, step, period=period, hold_time=hold_time,
-                                timeout=DEFAULT_TIMEOUT if timeout is None else timeout,
-                                t0=PRELOAD, fine_step=fine_step)
+    timeout = DEFAULT_TIMEOUT if timeout is None else timeout
+    if check_method(method) == "fast":
+        rate = FAST_RATE_PER_NEWTON * _coefficient("normal_force", normal_force, positive=True) \
+            if rate is None else rate
+        est = FastEstimation(normal_force, rate, t0=PRELOAD, timeout=timeout)
+    else:
+        if step is None:
+            raise ValueError("step (k, N) is needed by the method 'steps' (Algorithm 1)")
+        est = FrictionApproximation(normal_force, step, period=period, hold_time=hold_time,
+                                    timeout=timeout, t0=PRELOAD, fine_step=fine_step)
     wall_start = time.perf_counter()
     model = ThreeLinkModel()
     with ThreeLinkWorld(mu_s, mu_k, physics_rate=physics_rate) as world:
@@ -120,23 +148,31 @@ def run_three_link(mu_s: float, mu_k: float, normal_force: float, step: float,
                              ("f_t_true", truth["f_t"]), ("f_n_true", truth["f_n"]),
                              ("sliding", truth["sliding"])):
                 rec[key].append(val)
-            est.update(t1, f_t, f_n)
+            if method == "fast":     # the tip's kinematic tangential speed confirms a break
+                est.update(t1, f_t, f_n, slip_speed=float(WALL_TANGENT @ model.point_jacobian(
+                    q1, model.tip_position(q1)) @ v1))
+            else:
+                est.update(t1, f_t, f_n)
             q, v = q1, v1
             # the robot's own safety stop: its tip (forward kinematics) has travelled too far
             if not est.done and np.linalg.norm(model.tip_position(q) - tip0) > MAX_EXCURSION:
                 est.stop(t1, "workspace")
     trace = {k: np.asarray(val) for k, val in rec.items()}
-    return ThreeLinkRun(mu_s, mu_k, float(normal_force), float(step), float(period), est.result,
-                        time.perf_counter() - wall_start, trace)
+    return ThreeLinkRun(mu_s, mu_k, float(normal_force), math.nan if step is None else float(step),
+                        float(period), est.result, time.perf_counter() - wall_start, trace,
+                        method, math.nan if rate is None else float(rate))
 
 
-def run_table(progress=None, physics_rate: float = 1000.0) -> list[tuple[dict, ThreeLinkRun]]:
-    """The nine cases of Table 5.1; progress(i, n, row, run) is called after each."""
+def run_table(progress=None, physics_rate: float = 1000.0, method: str = "steps",
+              rate: float | None = None) -> list[tuple[dict, ThreeLinkRun]]:
+    """The nine cases of Table 5.1 ("steps"), or its three settings once each ("fast": no step);
+    progress(i, n, row, run) is called after each."""
     out = []
-    for i, row in enumerate(TABLE_5_1, 1):
-        run = run_three_link(row["mu_s"], row["mu_k"], row["normal_force"], row["step"],
-                             physics_rate=physics_rate)
+    rows = TABLE_5_1 if check_method(method) == "steps" else FAST_TABLE
+    for i, row in enumerate(rows, 1):
+        run = run_three_link(row["mu_s"], row["mu_k"], row["normal_force"], row.get("step"),
+                             physics_rate=physics_rate, method=method, rate=rate)
         out.append((row, run))
         if progress is not None:
-            progress(i, len(TABLE_5_1), row, run)
+            progress(i, len(rows), row, run)
     return out
