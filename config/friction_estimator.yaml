@@ -106,3 +106,21 @@ friction_estimator:
     read_only: true
     validation:
       gt<>: [0.0]
+  default_ramp_rate:
+    type: double
+    default_value: 8.0
+    description: "N/s, the fast method's ramp of F_T,d for a request with ramp_rate = 0 (escher_core/estimation/fast.py): 15 N x 0.9 is reached 1.7 s after the calibration"
+    validation:
+      gt<>: [0.0]
+  fast_calibration_time:
+    type: double
+    default_value: 0.5
+    description: "s at F_T,d = 0 before the fast method's ramp: the observer's calibration (IMU bias, tare) and the fast method's noise window (steps keeps 1 s)"
+    validation:
+      gt<>: [0.0]
+  fast_force_cutoff_hz:
+    type: double
+    default_value: 30.0
+    description: "Hz, the ankle forces' low-pass while the fast method runs (its break is read per tick: a 5 Hz filter lags a ramp of 8 N/s by 0.25 N); 0 = force_cutoff_hz"
+    validation:
+      gt_eq<>: [0.0]

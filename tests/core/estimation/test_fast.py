@@ -55,7 +55,7 @@ def test_break_off_any_grid_within_the_resolution(mu_s, mu_k):
     assert r.mu_s == pytest.approx(mu_s, abs=6.0 / RATE / 15.0 + 1e-4)
     assert r.mu_k == pytest.approx(mu_k, rel=0.01)
     # the noise window, the ramp to the break, the lag's detection delay, the kinetic phase
-    assert r.duration < est.noise_time + mu_s * 15.0 / 6.0 + 0.1 + 0.25
+    assert r.duration < est.noise_time + mu_s * 15.0 / 6.0 + 0.1 + est.kinetic_settle + est.kinetic_window
 
 
 def test_noise_bias_is_taken_out_and_the_estimate_is_within_one_percent():
@@ -147,3 +147,32 @@ def test_methods_are_checked_by_name():
     assert check_method("fast") == "fast" and METHODS[0] == "steps"
     with pytest.raises(ValueError, match="accepted: steps, fast"):
         check_method("bisect")
+
+
+def test_position_mode_break_from_the_palm_leaving_its_place():
+    """The position mode (ESCHER): the palm's kinematic position is still to micrometres while the
+    contact sticks and leaves at the break; F_T at the break is the ramp's line there, advanced by
+    the filter lag; with 0.13 N of white noise (the realistic profile's ankle sensors) the
+    estimate is within 1 % and its sigma covers the error in >= 90 % of 20 seeded runs; mu_k
+    is the kinetic force plus the momentum's change (a body accelerating while the hand slides)."""
+    mu_s, mu_k, f_n, lag, rate = 0.4711, 0.35, 15.0, 0.005, 8.0
+    hits, errors = 0, []
+    for seed in range(20):
+        rng = np.random.default_rng(seed)
+        est = FastEstimation(f_n, rate=rate, noise_time=0.5, lag=lag, tared=True)
+        t, true_ft, slid, t_slip, p_cog = 0.0, 0.0, False, None, 0.0
+        while not est.done:
+            t = round(t + 0.001, 9)
+            true_ft = mu_k * f_n if slid else est.setpoint
+            if not slid and true_ft > mu_s * f_n:
+                slid, t_slip = True, t
+            seen = (est.setpoint - rate * lag if not slid else mu_k * f_n - 0.5)  # the lagged ramp
+            position = 0.0 if not slid else 0.5 * 2.0 * (t - t_slip) ** 2            # m, 2 m/s^2
+            p_cog += 0.5 * 0.001 if slid else 0.0        # the body's momentum grows 0.5 N s/s
+            est.update(t, seen + 0.13 * rng.standard_normal(), f_n + 0.1 * rng.standard_normal(),
+                       slip_position=position, momentum=p_cog)
+        r = est.result
+        errors.append(r.mu_s / mu_s - 1)
+        hits += abs(r.mu_s - mu_s) <= 2 * r.mu_s_sigma
+        assert r.reason == "slip" and r.mu_k == pytest.approx(mu_k, rel=0.02)
+    assert max(abs(e) for e in errors) < 0.01 and hits >= 18, errors

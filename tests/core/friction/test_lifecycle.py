@@ -54,6 +54,9 @@ def lifecycle(contact: ContactState | None = IN_CONTACT) -> EstimationLifecycle:
     (ContactState("stand_manipulate", ()), {}, RunCode.NOT_IN_CONTACT, "'stand_manipulate'"),
     (ContactState("multi_contact", ("left_hand",)), {}, RunCode.NOT_IN_CONTACT, "right_hand is not in contact"),
     (IN_CONTACT, {"start_time": 1.0}, RunCode.START_TIME_PAST, "in the past"),
+    (IN_CONTACT, {"method": "bisect"}, RunCode.INVALID_REQUEST, "accepted: steps, fast"),
+    (IN_CONTACT, {"method": "fast", "conservative_sigmas": -1.0}, RunCode.INVALID_REQUEST, "conservative_sigmas"),
+    (IN_CONTACT, {"method": "fast", "ramp_rate": float("nan")}, RunCode.INVALID_REQUEST, "ramp_rate"),
 ])
 def test_a_refused_request_says_why_and_changes_nothing(contact, fields, code, says):
     life = lifecycle(contact)
@@ -188,3 +191,28 @@ def test_a_cancelled_run_ramps_the_tangential_setpoint_back_to_zero_then_ends_ca
     assert after[-1][1].ended and life.phase == Phase.CANCELLED
     assert life.outcome() == Outcome(RunCode.CANCELLED, "user")
     assert life.last_output.result.reason == "cancelled" and life.last_output.progress.phase == "done"
+
+
+def test_fast_request_calibrates_then_ramps_at_its_rate():
+    """The fast method's run: F_T,d = 0 over the (shorter) calibration, then the ramp at ramp_rate
+    from its end; a robot that never slips (no hand force seen) reaches max_tangential_force
+    and ends without slip (NO_SLIP), reported by the fast method."""
+    life = lifecycle()
+    req = request(method="fast", ramp_rate=10.0, max_tangential_force=5.0)
+    assert req.calibration_time == CONFIG.fast_calibration_time and req.method == "fast"
+    assert life.accept(req, CONFIG.observer(), newest_tick_time=0.0).ok
+    setpoints, end = [], None
+    for tick in still(1.0, 4000):       # the ramp to 5 N, then ramp_down_time back to 0
+        step = life.on_tick(tick)
+        setpoints.append((tick.t, step.output.setpoint[1], step.output.progress.phase))
+        if step.ended:
+            end = step
+            break
+    t_ramp = 1.0 + CONFIG.fast_calibration_time
+    assert all(f == 0.0 and phase == "calibrating" for t, f, phase in setpoints if t < t_ramp - 1e-9)
+    at = {round(t, 3): f for t, f, _ in setpoints}
+    assert at[round(t_ramp + 0.3, 3)] == pytest.approx(3.0, abs=0.011)
+    assert end is not None and end.aborted
+    outcome = life.outcome()
+    assert outcome.code == RunCode.NO_SLIP and "fast method" in outcome.message
+    assert life.last_output.result.reason == "max_tangential_force"

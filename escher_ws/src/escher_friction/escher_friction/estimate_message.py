@@ -5,7 +5,7 @@ from escher_interfaces.msg import FrictionEstimate
 
 from escher_core.friction.cog_acceleration import MEASURED_IMU_WEIGHT
 from escher_core.friction.observer import ORIENTATIONS
-from escher_core.friction.run import EstimationRun, RunOutput
+from escher_core.friction.run import EstimationRun, RunOutput, uncertainty
 
 
 def fill_estimate(msg: FrictionEstimate, run: EstimationRun, out: RunOutput, ticks: int = 0,
@@ -25,4 +25,8 @@ def fill_estimate(msg: FrictionEstimate, run: EstimationRun, out: RunOutput, tic
     msg.orientation_source = ORIENTATIONS["estimate" if run.observer.estimated_orientation else "imu"]
     msg.force_tare = run.observer.tare.enabled
     msg.imu_crossover_hz = float(run.observer.config.crossover_hz)
+    msg.method, msg.ramp_rate, msg.surface_id = r.method, r.ramp_rate, r.surface_id
+    msg.conservative_sigmas, msg.calibration_time = r.conservative_sigmas, r.calibration_time
+    msg.fast_force_cutoff_hz = r.fast_force_cutoff_hz
+    msg.mu_s_sigma, msg.mu_k_estimate, msg.mu_k_sigma = uncertainty(out.result)
     return msg

@@ -37,7 +37,7 @@ from std_srvs.srv import SetBool, Trigger
 from escher_core import messages, topics
 from escher_core.friction.config import EstimatorConfig
 from escher_core.friction.lifecycle import ContactState, EstimationLifecycle, RunCode
-from escher_core.friction.run import RunOutput
+from escher_core.friction.run import RunOutput, conservative_mu, uncertainty
 from escher_core.friction.ticks import TickAssembler
 from escher_core.model.robot_model import RobotModel
 from escher_friction.estimate_message import fill_estimate
@@ -180,8 +180,9 @@ class FrictionEstimator(Node):
             self.finished.clear()
             self.started.clear()
             self.last_tick_wall = time.monotonic()
-        self.get_logger().info(f"estimating friction at {req.hand}: F_N,d {req.normal_force} N, "
-                               f"k {req.step} N per {req.step_period} s"
+        how = (f"fast: ramp {req.ramp_rate} N/s" if req.method == "fast"
+               else f"k {req.step} N per {req.step_period} s")
+        self.get_logger().info(f"estimating friction at {req.hand}: F_N,d {req.normal_force} N, {how}"
                                + (f", from t = {req.start_time:.3f} s" if req.start_time > 0 else ""))
         try:
             previous_mu = None
@@ -226,12 +227,16 @@ class FrictionEstimator(Node):
                                code=int(outcome.code))
         if out is not None and run is not None:
             fill_estimate(stamped(msg, self.run_stamp_ns), run, out, *self.tick_counts())
-        hand = self.lifecycle.request.hand
+        hand, request = self.lifecycle.request.hand, self.lifecycle.request
+        response.method = request.method
+        response.mu_s_sigma, response.mu_k_estimate, response.mu_k_sigma = uncertainty(result)
+        response.mu_s_applied = math.nan
         if outcome.ok:
             response.success, response.mu_s = True, float(result.mu_s)
             response.f_t_max, response.f_n_at_max = float(result.f_t_max), float(result.f_n_at_max)
             response.duration = float(result.duration)
-            response.message = f"{outcome.message}; {self.set_controller_friction(hand, result.mu_s)}"
+            response.mu_s_applied = conservative_mu(result, request.conservative_sigmas)
+            response.message = f"{outcome.message}; {self.set_controller_friction(hand, response.mu_s_applied)}"
         else:
             if not self.started.is_set():
                 restored = "the controller's friction was not touched"

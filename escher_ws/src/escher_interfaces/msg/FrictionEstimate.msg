@@ -1,4 +1,4 @@
-# Progress and result of one friction estimation run (thesis Algorithm 1).
+# Progress and result of one friction estimation run (thesis Algorithm 1 or the fast method).
 # All forces in N, in the hand contact frame (z = surface normal, x-y tangential).
 uint8 RUNNING=0
 uint8 SUCCEEDED=1
@@ -52,3 +52,13 @@ uint8 ORIENTATION_ESTIMATE=1   # by the base estimate's (pelvis/odom) and the IM
 uint8 orientation_source
 bool force_tare                # the hand force tared in the calibration second against its setpoint
 float64 imu_crossover_hz       # Hz: below it the CoG acceleration follows the IMU; 0 = the fusion alone
+# the estimation method (a field's zero is what a bag recorded before it did: "" = steps)
+string method                  # "steps" (Algorithm 1) or "fast"
+float64 ramp_rate              # N/s, the fast method's ramp
+float64 conservative_sigmas    # the controller gets mu_s - conservative_sigmas x mu_s_sigma
+string surface_id              # the surface's name in the surface memory ("": none)
+float64 mu_s_sigma             # standard deviation of mu_s (nan while unknown / for steps)
+float64 mu_k_estimate          # kinetic coefficient from the sliding phase (nan while unknown)
+float64 mu_k_sigma             # its standard error
+float64 fast_force_cutoff_hz   # Hz, the fast method's F/T low-pass (0: the observer's force_cutoff_hz)
+float64 calibration_time       # s at F_T,d = 0 before the method starts (0 in older bags: the steps' 1 s)

@@ -16,7 +16,8 @@ import sys
 import time
 from pathlib import Path
 
-from escher_bringup.commands.estimate import add_estimate_arguments, estimate_request, print_progress
+from escher_bringup.commands.estimate import (add_estimate_arguments, estimate_request, method_fields,
+                                              print_progress)
 from escher_bringup.commands.launch import add_sensor_arguments, graph_nodes
 from escher_bringup.commands.view import add_view_arguments
 from escher_bringup.commands.validate import finite_nonnegative, finite_positive
@@ -128,8 +129,9 @@ def run(args: argparse.Namespace) -> int:
                 truth = [(t - t0, axis[0] * fx + axis[1] * fy, fz) for t, fx, fy, fz in client.true_hand
                          if t0 <= t <= t0 + records[-1]["elapsed"]]
                 plot_run(records, args.plot, mu_s_true=args.mu_s, truth=truth,
-                         title=f"ESCHER friction estimate: F_N,d {args.normal_force} N, k {args.step} N"
-                         + (f", fine step {args.fine_step} N" if args.fine_step else ""))
+                         title=f"ESCHER friction estimate: F_N,d {args.normal_force} N, "
+                         + (f"fast, ramp {client.progress[0].ramp_rate:g} N/s" if args.method == "fast"
+                            else f"k {args.step} N" + (f", fine step {args.fine_step} N" if args.fine_step else "")))
                 say(f"plot: {args.plot}")
             client.set_contact(hand, False)
             client.wait_sim(1.5)
@@ -144,7 +146,7 @@ def run(args: argparse.Namespace) -> int:
         "f_t_max": float(response.f_t_max), "f_n_at_max": float(response.f_n_at_max),
         "duration_s": float(response.duration), "controller_mu_before": mu_before,
         "controller_mu_after": mu_after, **areas, "normal_force": args.normal_force, "step": args.step,
-        "fine_step": args.fine_step,
+        "fine_step": args.fine_step, **method_fields(response),
         "fell": fell, "wall_time_s": time.monotonic() - wall0, "message": response.message,
         "plot": args.plot, "bag": args.record,
     }

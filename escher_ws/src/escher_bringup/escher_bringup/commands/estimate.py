@@ -8,6 +8,7 @@ import sys
 from escher_bringup.commands import output
 from escher_bringup.commands.launch import namespace_argument
 from escher_bringup.commands.validate import finite_nonnegative, finite_positive
+from escher_core.estimation import METHODS
 from escher_core.model import names
 
 
@@ -29,6 +30,13 @@ def add_estimate_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--fine-step", type=finite_nonnegative("--fine-step"), default=0.0,
                    help="N: 0 = one pass (thesis, default); else, after the coarse maximum, F_T,d = 0 for a "
                         "period and a second pass from F_T,max in these steps (must be < --step)")
+    p.add_argument("--method", choices=METHODS, default="steps",
+                   help="steps: thesis Algorithm 1 (default); fast: a ramp of F_T,d and the break")
+    p.add_argument("--ramp-rate", type=finite_positive("--ramp-rate"), default=0.0,
+                   help="N/s, the fast method's ramp (default: the estimator's default_ramp_rate)")
+    p.add_argument("--conservative-sigmas", type=finite_nonnegative("--conservative-sigmas"), default=0.0,
+                   help="the controller gets mu_s - N x mu_s_sigma (default 0: the point estimate)")
+    p.add_argument("--surface-id", default="", help="the surface's name in the surface memory (default: none)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -37,7 +45,16 @@ def estimate_request(args: argparse.Namespace):
     return EstimateFriction.Request(hand=args.hand, normal_force=args.normal_force, step=args.step,
                                     step_period=args.period, hold_time=args.hold_time,
                                     max_tangential_force=args.max_tangential_force, direction=args.direction,
-                                    start_time=args.start_time, fine_step=args.fine_step)
+                                    start_time=args.start_time, fine_step=args.fine_step, method=args.method,
+                                    ramp_rate=args.ramp_rate, conservative_sigmas=args.conservative_sigmas,
+                                    surface_id=args.surface_id)
+
+
+def method_fields(response) -> dict:
+    """The method and its uncertainty in a response (JSON-able)."""
+    return {"method": response.method, "mu_s_sigma": float(response.mu_s_sigma),
+            "mu_k_estimate": float(response.mu_k_estimate), "mu_k_sigma": float(response.mu_k_sigma),
+            "mu_s_applied": float(response.mu_s_applied)}
 
 
 def print_progress(msg) -> None:
@@ -73,6 +90,6 @@ def run(args: argparse.Namespace) -> int:
     out = {"success": bool(response.success), "cancelled": cancelled, "code": int(response.code),
            "mu_s_estimate": float(response.mu_s), "f_t_max": float(response.f_t_max),
            "f_n_at_max": float(response.f_n_at_max), "duration_s": float(response.duration),
-           "message": response.message}
+           **method_fields(response), "message": response.message}
     print(output.dumps(out) if args.json else "\n".join(f"{k:14s} {v}" for k, v in out.items()))
     return 0 if response.success else EXIT_CANCELLED if cancelled else 1

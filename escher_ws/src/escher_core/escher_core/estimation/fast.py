@@ -85,7 +85,8 @@ class FastEstimation(EstimationOutcome):
     smoothing > 0 (s), fit_window > 0 (s), drop_sigmas > 0, min_drop_fraction in (0, 1),
     slip_speed > 0 (m/s, used when update() is given a speed), kinetic_settle >= 0 (s),
     kinetic_window > 0 (s), max_tangential_force > 0 (N, optional), timeout > 0 (s, optional),
-    confirm_mu > 0 (optional) and confirm_hold > 0 (s). Bad values raise ValueError naming them."""
+    confirm_mu > 0 (optional) and confirm_hold > 0 (s), tared (the caller zeroes F_T over the noise
+    window itself, e.g. the observer's tare: no zero is taken out, its error is still counted). Bad values raise ValueError naming them."""
 
     NAME = "the fast estimation"
 
@@ -93,9 +94,11 @@ class FastEstimation(EstimationOutcome):
                  start_force: float = 0.0, smoothing: float = 0.02, fit_window: float = 0.1,
                  drop_sigmas: float = 5.0, min_drop_fraction: float = 0.03,
                  slip_speed: float = 0.002, kinetic_settle: float = 0.05,
-                 kinetic_window: float = 0.2, max_tangential_force: float | None = None,
+                 kinetic_window: float = 0.3, max_tangential_force: float | None = None,
                  timeout: float | None = None, confirm_mu: float | None = None,
-                 confirm_hold: float = 0.3) -> None:
+                 confirm_hold: float = 0.3, tared: bool = False, lag: float = 0.0,
+                 slip_distance: float = 5e-5, stick_distance: float = 1e-6,
+                 fit_settle: float = 0.1) -> None:
         self.normal_force = _number("normal_force", normal_force, positive=True)
         self.rate = _number("rate", rate, positive=True)
         self.t0 = _number("t0", t0)
@@ -115,6 +118,16 @@ class FastEstimation(EstimationOutcome):
         self.timeout = _number("timeout", timeout, positive=True, optional=True)
         self.confirm_mu = _number("confirm_mu", confirm_mu, positive=True, optional=True)
         self.confirm_hold = _number("confirm_hold", confirm_hold, positive=True)
+        self.tared = bool(tared)    # the caller's force is already zeroed over the noise window
+        self.lag = _number("lag", lag, nonneg=True)
+        self.slip_distance = _number("slip_distance", slip_distance, positive=True)
+        self.stick_distance = _number("stick_distance", stick_distance, positive=True)
+        if self.stick_distance >= self.slip_distance:
+            raise ValueError(f"stick_distance ({stick_distance}) must be smaller than slip_distance ({slip_distance})")
+        self.fit_settle = _number("fit_settle", fit_settle, nonneg=True)
+        self._ramp: list[tuple[float, float, float]] = []     # (t, F_T, F_N) of the ramp (position mode)
+        self._position_ref: float | None = None               # m, the contact's position at the ramp start
+        self._t_still = math.nan                              # s, newest sample within stick_distance
         self.t_ramp = self.t0 + self.noise_time
         self._noise: list[tuple[float, float]] = []
         self._ft_zero = self._zero_sigma = 0.0
@@ -179,11 +192,16 @@ class FastEstimation(EstimationOutcome):
         return self._break is not None
 
     # --- the state machine
-    def update(self, t: float, f_t: float, f_n: float, slip_speed: float | None = None) -> bool:
+    def update(self, t: float, f_t: float, f_n: float, slip_speed: float | None = None,
+               slip_position: float | None = None, momentum: float | None = None) -> bool:
         """Feed one sample: t (s), measured F_T and F_N (N), optionally the hand's kinematic
-        tangential speed (m/s). Returns True once the run is over."""
+        tangential speed (m/s) or its tangential position relative to the stance (m: the position
+        mode, `_position_sample`), and the linear momentum along the tangential axis (N s, M v_cog:
+        the kinetic phase's mean force is the caller's quasi-static force plus its change over the
+        window, eq. 5.3's M xdd_cog term in the mean). Returns True once the run is over."""
         t, f_t, f_n = _number("t", t), _number("f_t", f_t), _number("f_n", f_n)
         speed = None if slip_speed is None else abs(_number("slip_speed", slip_speed))
+        position = _number("slip_position", slip_position, optional=True)
         if self._result is not None:
             return True
         if t < self._t_last:
@@ -203,7 +221,9 @@ class FastEstimation(EstimationOutcome):
             self._fix_noise()
         f_t -= self._ft_zero
         if self._break is not None:
-            self._kinetic_sample(t, f_t, f_n)
+            self._kinetic_sample(t, f_t, f_n, _number("momentum", momentum, optional=True))
+        elif position is not None:
+            self._position_sample(t, f_t, f_n, position)
         else:
             self._ramp_sample(t, f_t, f_n, speed)
         if self._result is None and self.timeout is not None and t - self.t0 >= self.timeout - TIME_EPS:
@@ -214,7 +234,7 @@ class FastEstimation(EstimationOutcome):
         """The noise window's statistics: zero of F_T, std of F_T and F_N, of the smoothed F_T."""
         ft = np.array([s[0] for s in self._noise])
         fn = np.array([s[1] for s in self._noise])
-        self._ft_zero = float(ft.mean())
+        self._ft_zero = 0.0 if self.tared else float(ft.mean())
         self._noise_ft, self._noise_fn = float(ft.std()), float(fn.std())
         n_eff = effective_samples(ft)
         self._n_eff_ratio = n_eff / len(ft)
@@ -246,6 +266,62 @@ class FastEstimation(EstimationOutcome):
             self._set_break(t, ft_s)
             return
         self._drop_pending = dropped
+        self._check_limits(t)
+
+    def _position_sample(self, t: float, f_t: float, f_n: float, position: float) -> None:
+        """The position mode: the contact point's kinematic position (joint encoders, relative to
+        the stance feet) stays put to micrometres while the contact sticks. Slip: it has moved more
+        than slip_distance from where the ramp began; the break is the newest earlier sample still
+        within stick_distance. F_T there: a line fitted to the ramp's F_T from fit_settle after its
+        start up to the break, evaluated at the break and advanced by slope x lag (the caller's
+        filter lag on a ramp); F_N: the mean over the same samples (eq. 5.4)."""
+        if self._position_ref is None:
+            self._position_ref = position
+        moved = abs(position - self._position_ref)
+        if moved <= self.stick_distance:
+            self._t_still = t
+            self._ramp.append((t, f_t, f_n))
+        elif moved > self.slip_distance:
+            self._measurements.append(Measurement(t, self.setpoint, f_t, f_n))
+            self._set_break_from_ramp(t)
+            return
+        self._check_limits(t)
+
+    def _set_break_from_ramp(self, t_detect: float) -> None:
+        s = np.array(self._ramp) if self._ramp else np.zeros((0, 3))
+        t_b = self._t_still if math.isfinite(self._t_still) else t_detect
+        fit = s[s[:, 0] >= self.t_ramp + self.fit_settle - TIME_EPS] if len(s) else s
+        if len(fit) < 10:
+            fit = s
+        dt = self._dt if math.isfinite(self._dt) else 0.0
+        if len(fit) >= 3 and np.ptp(fit[:, 0]) > 0:
+            ts = fit[:, 0] - t_b
+            slope, offset = np.polyfit(ts, fit[:, 1], 1)
+            residual = fit[:, 1] - (slope * ts + offset)
+            n_eff = max(2.0, effective_samples(residual))
+            width = float(np.ptp(ts))
+            d = -float(ts.max())                  # from the last fitted sample to the break (>= 0)
+            # a least-squares line's value at distance d past the end of a window W:
+            # sigma^2 (1/n + (W/2 + d)^2 / (n W^2 / 12)), n the effective samples
+            fit_sigma = float(residual.std()) * math.sqrt((1.0 + 12.0 * (width / 2 + d) ** 2 / width ** 2) / n_eff)
+            f_break = float(offset + slope * self.lag)
+            f_n = float(fit[:, 2].mean())
+            fn_sigma = float(fit[:, 2].std()) / math.sqrt(max(1.0, effective_samples(fit[:, 2])))
+        elif len(fit):
+            slope, f_break, fit_sigma = self.rate, float(fit[-1, 1]), self._noise_ft
+            f_n, fn_sigma = float(fit[-1, 2]), self._noise_fn
+        else:
+            self._finish(t_detect, "slip_at_start")
+            return
+        # the break lies between the last still sample and the next one: uniform over a tick
+        resolution = abs(slope) * dt / math.sqrt(12.0)
+        f_sigma = math.sqrt(fit_sigma ** 2 + resolution ** 2 + self._zero_sigma ** 2)
+        self._break = (t_b, f_break, f_n, ratio_sigma(f_break, f_sigma, f_n, fn_sigma))
+        self._t_detect = t_detect
+        self._hold = max(0.0, min(self.setpoint, f_break))
+
+    def _check_limits(self, t: float) -> None:
+        """The confirmation's ceiling and hold, max_tangential_force."""
         ceiling = self.ceiling
         if ceiling is not None and self._t_ceiling is None and self.setpoint >= ceiling:
             self._t_ceiling, self._hold = t, ceiling
@@ -292,19 +368,31 @@ class FastEstimation(EstimationOutcome):
         self._t_detect = t_detect
         self._hold = max(0.0, min(ft_smoothed, self.setpoint))
 
-    def _kinetic_sample(self, t: float, f_t: float, f_n: float) -> None:
+    def _kinetic_sample(self, t: float, f_t: float, f_n: float, momentum: float | None) -> None:
         start = self._t_detect + self.kinetic_settle
         if t >= start - TIME_EPS:
-            self._kinetic.append(f_t / f_n)
+            self._kinetic.append((t, f_t, f_n, math.nan if momentum is None else momentum))
         if t >= start + self.kinetic_window - TIME_EPS:
             self._finish(t, "slip")
+
+    def _mu_k(self) -> tuple[float, float]:
+        """mu_k = (mean F_T + dP/T) / mean F_N over the kinetic window (dP: the momentum's change,
+        its first and last tenth averaged; 0 when not given), and its standard error."""
+        k = np.array(self._kinetic)
+        t, f_t, f_n, p = k.T
+        correction = 0.0
+        if len(k) >= 10 and np.all(np.isfinite(p)) and np.ptp(t) > 0:
+            tenth = max(1, len(k) // 10)
+            correction = (p[-tenth:].mean() - p[:tenth].mean()) / (t[-tenth:].mean() - t[:tenth].mean())
+        mu_k = float((f_t.mean() + correction) / f_n.mean())
+        ratio = f_t / f_n
+        sigma = float(ratio.std() / math.sqrt(effective_samples(ratio))) if len(k) > 1 else math.nan
+        return mu_k, sigma
 
     def _finish(self, t: float, reason: str) -> None:
         mu_k = mu_k_sigma = math.nan
         if self._kinetic:
-            k = np.array(self._kinetic)
-            mu_k = float(k.mean())
-            mu_k_sigma = float(k.std() / math.sqrt(effective_samples(k))) if len(k) > 1 else math.nan
+            mu_k, mu_k_sigma = self._mu_k()
         if self._break is not None:
             t_b, f_b, fn_b, sigma = self._break
             mu_s = f_b / fn_b                                     # eq. 5.4 at the break

@@ -34,6 +34,9 @@ class EstimatorConfig(FromParameters):
     probe_friction: float
     sensor_timeout: float
     tick_horizon: float
+    default_ramp_rate: float
+    fast_calibration_time: float
+    fast_force_cutoff_hz: float
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -53,19 +56,30 @@ class EstimatorConfig(FromParameters):
 
     def request(self, hand: str, normal_force: float, step: float, step_period: float = 0.0,
                 hold_time: float = -1.0, max_tangential_force: float = 0.0, direction: str = "",
-                start_time: float = 0.0, fine_step: float = 0.0) -> EstimationRequest:
-        """An EstimateFriction request (the .srv's fields) with the defaults applied: a step_period
-        or max_tangential_force of 0, a negative hold_time or an empty direction selects the default
-        (the direction's is "y", thesis 5.4.1)."""
+                start_time: float = 0.0, fine_step: float = 0.0, method: str = "",
+                ramp_rate: float = 0.0, conservative_sigmas: float = 0.0,
+                surface_id: str = "") -> EstimationRequest:
+        """An EstimateFriction request (the .srv's fields) with the defaults applied: a step_period,
+        max_tangential_force or ramp_rate of 0, a negative hold_time, an empty direction or method
+        selects the default (the direction's is "y", thesis 5.4.1; the method's "steps")."""
         hold = hold_time if (hold_time >= 0 or math.isnan(hold_time)) else self.default_hold_time
         return EstimationRequest(
             hand=hand, normal_force=normal_force, step=step,
             step_period=step_period if step_period != 0 else self.default_step_period, hold_time=hold,
             max_tangential_force=max_tangential_force if max_tangential_force != 0 else self.default_max_tangential_force,
             direction=direction or "y", timeout=self.timeout, ramp_down_time=self.ramp_down_time,
-            start_time=start_time, fine_step=fine_step)
+            start_time=start_time, fine_step=fine_step, method=method or "steps",
+            ramp_rate=ramp_rate if ramp_rate != 0 else self.default_ramp_rate,
+            conservative_sigmas=conservative_sigmas, surface_id=surface_id,
+            **(self.fast_settings() if method == "fast" else {}))
+
+    def fast_settings(self) -> dict:
+        """The fast method's calibration time and F/T low-pass (EstimationRequest fields)."""
+        return {"calibration_time": self.fast_calibration_time,
+                "fast_force_cutoff_hz": self.fast_force_cutoff_hz}
 
     def request_from_service(self, srv) -> EstimationRequest:
         """request() from an EstimateFriction request message."""
         return self.request(srv.hand, srv.normal_force, srv.step, srv.step_period, srv.hold_time,
-                            srv.max_tangential_force, srv.direction, srv.start_time, srv.fine_step)
+                            srv.max_tangential_force, srv.direction, srv.start_time, srv.fine_step,
+                            srv.method, srv.ramp_rate, srv.conservative_sigmas, srv.surface_id)

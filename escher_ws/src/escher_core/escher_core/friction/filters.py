@@ -21,6 +21,12 @@ class LowPass:
         self.alpha = 1.0 if cutoff_hz <= 0 else dt / (dt + 1.0 / (2.0 * math.pi * cutoff_hz))
         self.y: np.ndarray | None = None
 
+    @staticmethod
+    def ramp_lag(cutoff_hz: float) -> float:
+        """s by which the filter's output trails a ramp input once settled: 1 / (2 pi f_c)
+        (the discrete filter's steady state, dt (1 - alpha) / alpha); 0 when it passes through."""
+        return 0.0 if cutoff_hz <= 0 else 1.0 / (2.0 * math.pi * cutoff_hz)
+
     def __call__(self, x) -> np.ndarray:
         x = np.asarray(x, dtype=float)
         self.y = x.copy() if self.y is None else self.y + self.alpha * (x - self.y)

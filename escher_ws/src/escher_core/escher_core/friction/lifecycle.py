@@ -212,8 +212,10 @@ class EstimationLifecycle:
         if self.phase == Phase.CANCELLED:
             return Outcome(RunCode.CANCELLED, self.cancel_reason)
         if not self.abort_reason and result is not None and result.slip_detected and math.isfinite(result.mu_s):
-            return Outcome(RunCode.OK, f"mu_s = {result.mu_s:.4f} (F_T,max {result.f_t_max:.3f} N at F_N "
+            fast = (f" +- {result.mu_s_sigma:.4f}, mu_k = {result.mu_k:.4f} +- {result.mu_k_sigma:.4f}"
+                    if hasattr(result, "mu_s_sigma") else "")
+            return Outcome(RunCode.OK, f"mu_s = {result.mu_s:.4f}{fast} (F_T,max {result.f_t_max:.3f} N at F_N "
                                        f"{result.f_n_at_max:.3f} N)")
         if self.abort_reason:
             return Outcome(self.abort_code, self.abort_reason)
-        return Outcome(RunCode.NO_SLIP, f"Algorithm 1 ended without slip ({result.reason})" if result else "no result")
+        return Outcome(RunCode.NO_SLIP, f"{'the fast method' if hasattr(result, 'mu_s_sigma') else 'Algorithm 1'} ended without slip ({result.reason})" if result else "no result")

@@ -11,6 +11,11 @@ before them re-runs with the old way, their zero):
   (escher_core.friction.tare: the F/T offsets and the model's mass error).
 - crossover_hz: below it the CoG acceleration follows the IMU (escher_core.friction.
   cog_acceleration), so that a tilt error of the orientation cancels against the ankle forces'.
+- quasi_static (issue 16, the fast method's): eq. 5.3 without its M xdd_cog term. On the realistic
+  profile that term carries 0.6 N of per-tick noise at the hand (IMU and differentiated encoders)
+  against 0.13 N of the ankle sensors' own (measured on a recorded ramp, 30 Hz F/T low-pass), while
+  the robot standing still during a ramp has no CoG acceleration to speak of; the fast method reads
+  its break from the ramp before the hand slides.
 """
 from __future__ import annotations
 
@@ -47,6 +52,7 @@ class ObserverConfig:
     orientation: str = "imu"         # ORIENTATIONS: whose orientation turns the specific force (module doc)
     force_tare: bool = False         # tare the hand force in the calibration second (module doc)
     crossover_hz: float = 0.0        # Hz: below it the CoG acceleration follows the IMU (module doc)
+    quasi_static: bool = False       # eq. 5.3 without the M xdd_cog term (module doc)
 
     def __post_init__(self):
         if not self.dt > 0:
@@ -109,7 +115,7 @@ class HandForceObserver:
             q = np.asarray(tick.imu_orientation, dtype=float)
             imu_rotation = quat_to_matrix(q / np.linalg.norm(q))
         a_cog = self.cog(tick.specific_force, imu_rotation, m.vcom, tick.t)
-        f_world = hand_force_world(m.mass, a_cog, feet)
+        f_world = hand_force_world(m.mass, np.zeros(3) if self.config.quasi_static else a_cog, feet)
         _, palm_rotation = m.frame_placement(self.palm_frame)
         if self.tare.calibrating:
             self.tare.add(tick.t, hand_force_world(m.mass, np.zeros(3), feet), palm_rotation @ self.setpoint, m.vcom)

@@ -68,11 +68,15 @@ def recorded_run(messages: Messages, config: EstimatorConfig | None = None) -> R
     if first is None:
         raise OfflineError(f"the bag has no {PROGRESS} or {RESULT} message: record an estimation run "
                            "(escher launch --record PATH, then escher estimate)")
+    method = getattr(first, "method", "") or "steps"     # bags before the fast method: steps
+    fast = {"ramp_rate": float(first.ramp_rate), "conservative_sigmas": float(first.conservative_sigmas),
+            "surface_id": first.surface_id, "calibration_time": float(first.calibration_time),
+            "fast_force_cutoff_hz": float(first.fast_force_cutoff_hz)} if method == "fast" else {}
     request = EstimationRequest(hand=first.hand, normal_force=first.f_n_desired, step=first.step,
                                 step_period=first.step_period, hold_time=first.hold_time,
                                 max_tangential_force=first.max_tangential_force, direction=first.direction,
                                 timeout=config.timeout, ramp_down_time=config.ramp_down_time,
-                                fine_step=getattr(first, "fine_step", 0.0))
+                                fine_step=getattr(first, "fine_step", 0.0), method=method, **fast)
     return RecordedRun(request, float(first.start_time), recorded_observer(first, config), result)
 
 
@@ -104,5 +108,10 @@ def estimate_from_bag(open_messages: Callable[[tuple[str, ...]], Messages], mode
     request, live = recorded.request, recorded.live
     summary = result_summary(run.result, recorded.start_time)
     summary.update(hand=request.hand, normal_force=request.normal_force, step=request.step,
-                   start_time=recorded.start_time, live_mu_s=float(live.mu_s) if live is not None else math.nan)
+                   start_time=recorded.start_time, live_mu_s=float(live.mu_s) if live is not None else math.nan,
+                   method=request.method)
+    if request.method == "fast":
+        summary.update(ramp_rate=request.ramp_rate,
+                       live_mu_s_sigma=float(live.mu_s_sigma) if live is not None else math.nan,
+                       live_mu_k_estimate=float(live.mu_k_estimate) if live is not None else math.nan)
     return summary

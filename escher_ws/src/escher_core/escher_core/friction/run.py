@@ -1,9 +1,16 @@
-"""One friction estimation run on ESCHER (thesis 5.4): Algorithm 1 driven by the eq. 5.3 observer.
+"""One friction estimation run on ESCHER (thesis 5.4): Algorithm 1 ("steps") or the fast method
+("fast", escher_core.estimation.fast) driven by the eq. 5.3 observer.
 
 `EstimationRun.step(tick)` is called once per sensor tick, live or offline. It returns the hand
 wrench setpoint to send to the controller, [0, F_T,d, F_N,d] along the chosen tangential axis of
-the palm frame (thesis Algorithm 1 line 5), and the progress. After Algorithm 1 ends, F_T,d is
+the palm frame (thesis Algorithm 1 line 5), and the progress. After the method ends, F_T,d is
 ramped back to 0 before the run reports done.
+
+Algorithm 1 reads the mean force over average_window at its period ends; the fast method reads
+every tick's force (the observer quasi-static, its own F/T low-pass) and the palm's kinematic
+tangential position relative to the feet (the break: the palm leaves its place). The fast
+method's noise window is the calibration (the observer's output then, before its tare); its
+result's duration counts from the run's first tick (calibration included).
 """
 from __future__ import annotations
 
@@ -13,7 +20,10 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
+from escher_core.estimation import METHODS
 from escher_core.estimation.algorithm1 import FrictionApproximation, FrictionResult
+from escher_core.estimation.fast import FastEstimation
+from escher_core.friction.filters import LowPass
 from escher_core.friction.observer import HandForceObserver, ObserverConfig
 from escher_core.friction.ticks import SensorTick
 from escher_core.model import names
@@ -42,6 +52,11 @@ class EstimationRequest:
     calibration_time: float = 1.0       # s at F_T,d = 0 first, to estimate the IMU bias
     start_time: float = 0.0             # s of sim time: 0 = the next tick, else the first tick at or after it
     fine_step: float = 0.0              # N: 0 = one pass (thesis); else the coarse-to-fine second pass
+    method: str = "steps"               # METHODS: "steps" (Algorithm 1, thesis) or "fast"
+    ramp_rate: float = 8.0              # N/s, the fast method's ramp of F_T,d
+    conservative_sigmas: float = 0.0    # the controller gets mu_s - n mu_s_sigma (n >= 0)
+    surface_id: str = ""                # the surface's name in the surface memory ("": none)
+    fast_force_cutoff_hz: float = 0.0   # Hz, the fast method's F/T low-pass (0: the observer's own)
 
     def validate(self) -> str:
         """'' when the request is acceptable, else what is wrong and what is accepted."""
@@ -71,6 +86,13 @@ class EstimationRequest:
                     f"> 0 and smaller than step ({self.step} N)")
         if self.direction not in DIRECTIONS:
             return f"unknown direction '{self.direction}' (accepted: {', '.join(DIRECTIONS)})"
+        if self.method not in METHODS:
+            return f"unknown method '{self.method}' (accepted: {', '.join(METHODS)})"
+        if not math.isfinite(self.conservative_sigmas) or self.conservative_sigmas < 0:
+            return (f"conservative_sigmas = {self.conservative_sigmas} is not accepted: it must be finite "
+                    "and >= 0 (the controller gets mu_s - conservative_sigmas x mu_s_sigma)")
+        if self.method == "fast" and (not math.isfinite(self.ramp_rate) or self.ramp_rate <= 0):
+            return f"ramp_rate = {self.ramp_rate} N/s is not accepted: it must be finite and > 0"
         return ""
 
 
@@ -112,12 +134,22 @@ class EstimationRun:
         self.t0 = t0
         self.axis = DIRECTIONS[request.direction]
         observer_config = replace(observer_config, fusion_window=request.average_window)
+        self.fast = request.method == "fast"
+        if self.fast:       # the fast method's observer: quasi-static, its own F/T low-pass
+            observer_config = replace(observer_config, quasi_static=True, force_cutoff_hz=(
+                request.fast_force_cutoff_hz or observer_config.force_cutoff_hz))
         self.observer = HandForceObserver(model, request.hand, observer_config)
-        self.algorithm = FrictionApproximation(
-            request.normal_force, request.step, period=request.step_period, hold_time=request.hold_time,
-            max_tangential_force=request.max_tangential_force, timeout=request.timeout,
-            t0=t0 + request.calibration_time, back_off=request.back_off,
-            fine_step=request.fine_step or None)
+        if self.fast:      # the calibration is its noise window; the tare zeroes the force
+            self.algorithm = FastEstimation(
+                request.normal_force, request.ramp_rate, t0=t0, noise_time=max(request.calibration_time, 1e-3),
+                max_tangential_force=request.max_tangential_force, timeout=request.timeout,
+                tared=observer_config.force_tare, lag=LowPass.ramp_lag(observer_config.force_cutoff_hz))
+        else:
+            self.algorithm = FrictionApproximation(
+                request.normal_force, request.step, period=request.step_period, hold_time=request.hold_time,
+                max_tangential_force=request.max_tangential_force, timeout=request.timeout,
+                t0=t0 + request.calibration_time, back_off=request.back_off,
+                fine_step=request.fine_step or None)
         self.t_calibrated = t0 + request.calibration_time
         if request.calibration_time > 0:
             self.observer.start_calibration(self.setpoint(0.0))
@@ -145,18 +177,42 @@ class EstimationRun:
         n = len(self.window)
         return sum(w[1] for w in self.window) / n, sum(w[2] for w in self.window) / n
 
+    def slip_position(self) -> float:
+        """m: the palm's position along the tangential axis relative to the stance soles (mean
+        over the feet of (p_palm - p_sole) . R_palm axis; the observer has just updated the model's
+        kinematics at this tick's q). A dot product of two vectors of the robot's own kinematics:
+        the base estimate's pose cancels, the joint encoders alone make it."""
+        m = self.observer.model
+        p_palm, rotation = m.frame_placement(self.observer.palm_frame)
+        axis = rotation @ self.axis
+        return float(np.mean([(p_palm - m.frame_placement(names.CONTACT_FRAMES[foot])[0]) @ axis
+                              for foot in names.FEET]))
+
+    def momentum(self) -> float:
+        """N s: the robot's linear momentum M v_cog along the palm's tangential axis (the model's
+        CoM velocity at this tick's kinematics): what the quasi-static observer leaves out."""
+        m = self.observer.model
+        _, rotation = m.frame_placement(self.observer.palm_frame)
+        return float(m.mass * m.vcom @ (rotation @ self.axis))
+
     def step(self, tick: SensorTick) -> RunOutput:
         f = self.observer(tick)
-        f_t, f_n = self.averaged(tick.t, float(f @ self.axis), float(f[2]))
+        raw_t, raw_n = float(f @ self.axis), float(f[2])
+        f_t, f_n = self.averaged(tick.t, raw_t, raw_n)
         alg = self.algorithm
         if self.cancel_requested and self.result is None:
             self.result, self.t_end, self.f_t_at_end = alg.stop(tick.t, CANCELLED), tick.t, self.f_t_desired
+        if self.fast and self.result is None:
+            if self.observer.calibrating and tick.t >= self.t_calibrated - 1e-9:
+                self.observer.finish_calibration()     # this tick's force was not tared yet: not fed
+            elif alg.update(tick.t, raw_t, raw_n, slip_position=self.slip_position(), momentum=self.momentum()):
+                self.result, self.t_end, self.f_t_at_end = alg.result, tick.t, alg.setpoint
         if self.result is None and tick.t < self.t_calibrated - 1e-9:   # F_T,d = 0 while the IMU bias is estimated
             phase, f_t_d = "calibrating", 0.0
         else:
             if self.observer.calibrating and self.result is None:
                 self.observer.finish_calibration()
-            if self.result is None and alg.update(tick.t, f_t, f_n):
+            if not self.fast and self.result is None and alg.update(tick.t, f_t, f_n):
                 self.result, self.t_end, self.f_t_at_end = alg.result, tick.t, alg.setpoint
             if self.result is None:
                 phase, f_t_d = ("releasing" if alg.releasing else "estimating"), alg.setpoint
@@ -174,6 +230,9 @@ class EstimationRun:
             f_n_at_max=f_n_at_max, t_max=t_max - self.t0 if math.isfinite(t_max) else math.nan,
             slip_detected=bool(self.result.slip_detected) if self.result else alg.slip_pending,
             phase=phase)
+        if self.fast:       # what the fast method reads: this tick's force
+            progress.f_t, progress.f_n = raw_t, raw_n
+            progress.mu = raw_t / raw_n if raw_n > 1e-6 else math.nan
         return RunOutput(self.setpoint(f_t_d), progress, phase == "done", self.result)
 
 
@@ -183,4 +242,22 @@ def result_summary(result: FrictionResult, t0: float) -> dict:
     d.pop("measurements", None)
     d["t_max"] = result.t_max - t0 if math.isfinite(result.t_max) else math.nan
     d["success"] = bool(result.slip_detected and math.isfinite(result.mu_s))
+    if "mu_k" in d:        # the fast method's: the service's and the message's name
+        d["mu_k_estimate"] = d.pop("mu_k")
     return d
+
+
+def uncertainty(result: FrictionResult | None) -> tuple[float, float, float]:
+    """(mu_s_sigma, mu_k_estimate, mu_k_sigma) of a result; nan where the method has none
+    (Algorithm 1's resolution is its step k, not a sigma)."""
+    if result is None or not hasattr(result, "mu_s_sigma"):
+        return math.nan, math.nan, math.nan
+    return float(result.mu_s_sigma), float(result.mu_k), float(result.mu_k_sigma)
+
+
+def conservative_mu(result: FrictionResult, sigmas: float) -> float:
+    """What the controller gets: mu_s - sigmas x mu_s_sigma (mu_s when sigma is unknown), >= 0."""
+    sigma = uncertainty(result)[0]
+    if sigmas <= 0 or not math.isfinite(sigma):
+        return float(result.mu_s)
+    return max(0.0, float(result.mu_s) - sigmas * sigma)
