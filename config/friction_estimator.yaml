@@ -124,3 +124,32 @@ friction_estimator:
     description: "Hz, the ankle forces' low-pass while the fast method runs (its break is read per tick: a 5 Hz filter lags a ramp of 8 N/s by 0.25 N); 0 = force_cutoff_hz"
     validation:
       gt_eq<>: [0.0]
+  surface_memory:
+    type: string
+    default_value: ""
+    description: "the surface memory's SQLite file (escher_core/friction/surfaces.py; escher surfaces list/forget); empty = the user's data directory, $XDG_DATA_HOME/escher/surfaces.sqlite"
+    read_only: true
+  confirm_sigmas:
+    type: double
+    default_value: 2.0
+    description: "a request for a known surface (surface_id) confirms it: ramp to (stored mu_s - confirm_sigmas x its sigma) x F_N,d and hold; no slip: confirmed, slip: a full fast estimation follows"
+    validation:
+      gt_eq<>: [0.0]
+  confirm_ramp_rate:
+    type: double
+    default_value: 40.0
+    description: "N/s, the confirmation's ramp (15 N x 0.9 in 0.34 s)"
+    validation:
+      gt<>: [0.0]
+  confirm_calibration_time:
+    type: double
+    default_value: 0.2
+    description: "s, the confirmation's calibration (IMU bias, tare) at F_T,d = 0"
+    validation:
+      gt<>: [0.0]
+  confirm_hold_time:
+    type: double
+    default_value: 0.3
+    description: "s the confirmation holds its ceiling without slip"
+    validation:
+      gt<>: [0.0]

@@ -216,3 +216,28 @@ def test_fast_request_calibrates_then_ramps_at_its_rate():
     outcome = life.outcome()
     assert outcome.code == RunCode.NO_SLIP and "fast method" in outcome.message
     assert life.last_output.result.reason == "max_tangential_force"
+
+
+def test_a_known_surface_is_confirmed_within_a_second():
+    """A fast request with a stored surface (escher_core.friction.surfaces) ramps at
+    confirm_ramp_rate to (mu_s - confirm_sigmas sigma) F_N,d, holds it; the palm never moves
+    (a robot standing still), so the surface is confirmed: the result is the stored value, OK,
+    within 1 s of robot time (calibration included)."""
+    from escher_core.friction.surfaces import Surface
+    stored = Surface("table", 0.45, 0.004, 0.33, 0.01, 1, 0, 0.0)
+    life = lifecycle()
+    req = request(method="fast", surface_id="table")
+    assert life.accept(req, CONFIG.observer(), newest_tick_time=0.0, stored=stored).ok
+    phases, highest = set(), 0.0
+    for tick in still(1.0, 3000):
+        step = life.on_tick(tick)
+        phases.add(step.output.progress.phase)
+        highest = max(highest, step.output.setpoint[1])
+        if step.ended:
+            break
+    result = life.last_output.result
+    assert life.outcome().ok and "confirmed" in life.outcome().message
+    assert result.confirmed and result.mu_s == 0.45 and result.mu_s_sigma == 0.004 and result.mu_k == 0.33
+    assert result.duration <= 1.0
+    assert highest == pytest.approx((0.45 - CONFIG.confirm_sigmas * 0.004) * 15.0, abs=0.05)
+    assert {"calibrating", "confirming", "ramp_down", "done"} <= phases

@@ -12,7 +12,7 @@ import sys
 from importlib import metadata
 
 # sub-command modules, imported lazily so that `escher three-link` does not load rclpy
-COMMANDS = ("three_link", "launch", "estimate", "demo", "walk", "bag", "view", "support_region")
+COMMANDS = ("three_link", "launch", "estimate", "demo", "walk", "bag", "view", "support_region", "surfaces")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -38,6 +38,7 @@ from escher_core import messages, topics
 from escher_core.friction.config import EstimatorConfig
 from escher_core.friction.lifecycle import ContactState, EstimationLifecycle, RunCode
 from escher_core.friction.run import RunOutput, conservative_mu, uncertainty
+from escher_core.friction.surfaces import SurfaceMemory
 from escher_core.friction.ticks import TickAssembler
 from escher_core.model.robot_model import RobotModel
 from escher_friction.estimate_message import fill_estimate
@@ -169,8 +170,14 @@ class FrictionEstimator(Node):
     def on_estimate(self, request, response):
         config = EstimatorConfig.from_parameters(self.params.values)
         req = config.request_from_service(request)
+        stored = None
+        if req.surface_id and req.method == "fast" and not req.validate():
+            try:
+                stored = SurfaceMemory(config.surface_memory).get(req.surface_id)
+            except (ValueError, OSError) as err:   # an unreadable file: a full estimate
+                self.get_logger().warn(f"surface memory not read: {err}")
         with self.lock:
-            accepted = self.lifecycle.accept(req, config.observer(), self.latest_tick_time)
+            accepted = self.lifecycle.accept(req, config.observer(), self.latest_tick_time, stored)
             if not accepted.ok:
                 response.success, response.code, response.message = False, int(accepted.code), accepted.message
                 self.get_logger().warn(f"estimate rejected: {accepted.message}")
@@ -236,7 +243,8 @@ class FrictionEstimator(Node):
             response.f_t_max, response.f_n_at_max = float(result.f_t_max), float(result.f_n_at_max)
             response.duration = float(result.duration)
             response.mu_s_applied = conservative_mu(result, request.conservative_sigmas)
-            response.message = f"{outcome.message}; {self.set_controller_friction(hand, response.mu_s_applied)}"
+            response.message = (f"{outcome.message}; {self.set_controller_friction(hand, response.mu_s_applied)}"
+                                f"{self.remember(request, result)}")
         else:
             if not self.started.is_set():
                 restored = "the controller's friction was not touched"
@@ -258,6 +266,23 @@ class FrictionEstimator(Node):
             self.get_logger().warn(f"{dropped} sensor ticks were incomplete (a message missing) and were "
                                    "skipped: the estimate may differ from an offline re-run of a recording")
         return response
+
+    def remember(self, request, result) -> str:
+        """Store a fast estimate of a named surface in the surface memory (escher_core.friction.
+        surfaces): '' or what was stored, for the response's message."""
+        if not request.surface_id or request.method != "fast":
+            return ""
+        memory = SurfaceMemory(EstimatorConfig.from_parameters(self.params.values).surface_memory)
+        try:
+            if result.confirmed:
+                s = memory.confirm(request.surface_id, self.latest_tick_time)
+                return f"; surface {s.id!r} confirmed ({s.confirmations} confirmation(s), {memory.path})"
+            s = memory.store(request.surface_id, result.mu_s, result.mu_s_sigma, result.mu_k, result.mu_k_sigma,
+                             self.latest_tick_time)
+        except (ValueError, OSError) as err:      # a result without sigma, an unwritable file
+            return f"; surface {request.surface_id!r} not stored: {err}"
+        return (f"; surface {s.id!r} stored in {memory.path}: mu_s {s.mu_s:.4f} +- {s.mu_s_sigma:.4f} "
+                f"over {s.estimates} estimate(s)")
 
     def get_controller_friction(self, hand: str) -> float | None:
         """The controller's friction.<hand> now, or None when it does not answer."""

@@ -142,6 +142,7 @@ class FastEstimation(EstimationOutcome):
         self._break: tuple[float, float, float, float] | None = None   # t, F_T, F_N, sigma_mu
         self._hold: float | None = None     # N, F_T,d held after the break / at the ceiling
         self._t_ceiling: float | None = None
+        self._held: list[tuple[float, float]] = []      # (F_T, F_N) while a confirmation holds
         self._kinetic: list[float] = []
         self._drop_pending = False
         self._t_last = -math.inf
@@ -266,7 +267,7 @@ class FastEstimation(EstimationOutcome):
             self._set_break(t, ft_s)
             return
         self._drop_pending = dropped
-        self._check_limits(t)
+        self._check_limits(t, f_t, f_n)
 
     def _position_sample(self, t: float, f_t: float, f_n: float, position: float) -> None:
         """The position mode: the contact point's kinematic position (joint encoders, relative to
@@ -285,7 +286,7 @@ class FastEstimation(EstimationOutcome):
             self._measurements.append(Measurement(t, self.setpoint, f_t, f_n))
             self._set_break_from_ramp(t)
             return
-        self._check_limits(t)
+        self._check_limits(t, f_t, f_n)
 
     def _set_break_from_ramp(self, t_detect: float) -> None:
         s = np.array(self._ramp) if self._ramp else np.zeros((0, 3))
@@ -320,11 +321,13 @@ class FastEstimation(EstimationOutcome):
         self._t_detect = t_detect
         self._hold = max(0.0, min(self.setpoint, f_break))
 
-    def _check_limits(self, t: float) -> None:
-        """The confirmation's ceiling and hold, max_tangential_force."""
+    def _check_limits(self, t: float, f_t: float, f_n: float) -> None:
+        """The confirmation's ceiling and hold (its samples: what the contact held), max_tangential_force."""
         ceiling = self.ceiling
         if ceiling is not None and self._t_ceiling is None and self.setpoint >= ceiling:
             self._t_ceiling, self._hold = t, ceiling
+        if self._t_ceiling is not None:
+            self._held.append((f_t, f_n))
         if self._t_ceiling is not None and t - self._t_ceiling >= self.confirm_hold - TIME_EPS:
             self._finish(t, "confirmed")
             return
@@ -396,6 +399,9 @@ class FastEstimation(EstimationOutcome):
         if self._break is not None:
             t_b, f_b, fn_b, sigma = self._break
             mu_s = f_b / fn_b                                     # eq. 5.4 at the break
+        elif self._held:                  # a confirmation: the mean force the contact held
+            f_b, fn_b = (float(x) for x in np.mean(self._held, axis=0))
+            mu_s, sigma, t_b = f_b / fn_b, math.nan, self._t_ceiling
         else:
             f, fn, t_b = self._max
             f_b, fn_b = (f, fn) if math.isfinite(f) else (math.nan, math.nan)

@@ -37,6 +37,11 @@ class EstimatorConfig(FromParameters):
     default_ramp_rate: float
     fast_calibration_time: float
     fast_force_cutoff_hz: float
+    surface_memory: str
+    confirm_sigmas: float
+    confirm_ramp_rate: float
+    confirm_calibration_time: float
+    confirm_hold_time: float
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -76,7 +81,10 @@ class EstimatorConfig(FromParameters):
     def fast_settings(self) -> dict:
         """The fast method's calibration time and F/T low-pass (EstimationRequest fields)."""
         return {"calibration_time": self.fast_calibration_time,
-                "fast_force_cutoff_hz": self.fast_force_cutoff_hz}
+                "fast_force_cutoff_hz": self.fast_force_cutoff_hz, "confirm_sigmas": self.confirm_sigmas,
+                "confirm_ramp_rate": self.confirm_ramp_rate,
+                "confirm_calibration_time": self.confirm_calibration_time,
+                "confirm_hold_time": self.confirm_hold_time}
 
     def request_from_service(self, srv) -> EstimationRequest:
         """request() from an EstimateFriction request message."""

@@ -92,6 +92,7 @@ class EstimationLifecycle:
         self.phase = Phase.IDLE
         self.request: EstimationRequest | None = None
         self.observer_config: ObserverConfig | None = None
+        self.stored = None          # the surface a fast request confirms (escher_core.friction.surfaces)
         self.run: EstimationRun | None = None
         self.last_output: RunOutput | None = None
         self.contact: ContactState | None = None
@@ -123,9 +124,10 @@ class EstimationLifecycle:
 
     # --- inputs ---------------------------------------------------------------------------
     def accept(self, request: EstimationRequest, observer_config: ObserverConfig,
-               newest_tick_time: float) -> Outcome:
+               newest_tick_time: float, stored=None) -> Outcome:
         """Accept `request` (pending) or refuse it, changing nothing. `newest_tick_time`: sim time
-        (s) of the newest sensor tick seen (nan: none yet)."""
+        (s) of the newest sensor tick seen (nan: none yet); `stored`: the surface memory's entry
+        of the request's surface_id (the run then confirms it, EstimationRun)."""
         problem = request.validate()
         if problem:
             return Outcome(RunCode.INVALID_REQUEST, problem)
@@ -139,6 +141,7 @@ class EstimationLifecycle:
                 f"start_time {request.start_time:.3f} s is in the past (the newest sensor tick is at "
                 f"{newest_tick_time:.3f} s): give 0 (the next tick) or a later sim time"))
         self.phase, self.request, self.observer_config = Phase.PENDING, request, observer_config
+        self.stored = stored
         self.run, self.last_output, self.ticks = None, None, 0
         self.abort_code, self.abort_reason, self.cancel_reason = RunCode.OK, "", ""
         return Outcome(RunCode.OK, "accepted")
@@ -183,7 +186,7 @@ class EstimationLifecycle:
                 self.abort(RunCode.NOT_IN_CONTACT,
                            f"at the start tick (t = {tick.t:.3f} s): {self.contact_problem(self.request.hand)}")
                 return None
-            self.run = EstimationRun(self.model, self.request, tick.t, self.observer_config)
+            self.run = EstimationRun(self.model, self.request, tick.t, self.observer_config, self.stored)
             self.phase, started = Phase.RUNNING, True
         elif self.phase == Phase.RUNNING:
             started = False
@@ -196,7 +199,7 @@ class EstimationLifecycle:
             self.phase = Phase.ABORTED
             return TickOutcome(out, send_setpoint=False, started=started, ended=True, aborted=True)
         if out.done:
-            slipped = bool(out.result and out.result.slip_detected)
+            slipped = bool(out.result and (out.result.slip_detected or getattr(out.result, "confirmed", False)))
             self.phase = Phase.CANCELLED if self.cancel_reason else Phase.DONE if slipped else Phase.ABORTED
             return TickOutcome(out, send_setpoint=True, started=started, ended=True, aborted=not slipped)
         return TickOutcome(out, send_setpoint=True, started=started, ended=False, aborted=False)
@@ -211,6 +214,10 @@ class EstimationLifecycle:
         result = self.last_output.result if self.last_output is not None else None
         if self.phase == Phase.CANCELLED:
             return Outcome(RunCode.CANCELLED, self.cancel_reason)
+        if not self.abort_reason and result is not None and getattr(result, "confirmed", False):
+            return Outcome(RunCode.OK, f"surface confirmed: it held {result.f_t_max:.3f} N at F_N "
+                                       f"{result.f_n_at_max:.3f} N without slip; mu_s = {result.mu_s:.4f} +- "
+                                       f"{result.mu_s_sigma:.4f} (stored)")
         if not self.abort_reason and result is not None and result.slip_detected and math.isfinite(result.mu_s):
             fast = (f" +- {result.mu_s_sigma:.4f}, mu_k = {result.mu_k:.4f} +- {result.mu_k_sigma:.4f}"
                     if hasattr(result, "mu_s_sigma") else "")

@@ -25,6 +25,7 @@ from escher_core.estimation.algorithm1 import FrictionApproximation, FrictionRes
 from escher_core.estimation.fast import FastEstimation
 from escher_core.friction.filters import LowPass
 from escher_core.friction.observer import HandForceObserver, ObserverConfig
+from escher_core.friction.surfaces import check_surface_id
 from escher_core.friction.ticks import SensorTick
 from escher_core.model import names
 from escher_core.model.robot_model import RobotModel
@@ -57,6 +58,10 @@ class EstimationRequest:
     conservative_sigmas: float = 0.0    # the controller gets mu_s - n mu_s_sigma (n >= 0)
     surface_id: str = ""                # the surface's name in the surface memory ("": none)
     fast_force_cutoff_hz: float = 0.0   # Hz, the fast method's F/T low-pass (0: the observer's own)
+    confirm_sigmas: float = 2.0         # a known surface's confirmation ramps to (mu_s - n sigma) F_N
+    confirm_ramp_rate: float = 40.0     # N/s, the confirmation's ramp
+    confirm_calibration_time: float = 0.2   # s, the confirmation's calibration
+    confirm_hold_time: float = 0.3      # s the confirmation holds its ceiling
 
     def validate(self) -> str:
         """'' when the request is acceptable, else what is wrong and what is accepted."""
@@ -88,6 +93,13 @@ class EstimationRequest:
             return f"unknown direction '{self.direction}' (accepted: {', '.join(DIRECTIONS)})"
         if self.method not in METHODS:
             return f"unknown method '{self.method}' (accepted: {', '.join(METHODS)})"
+        if self.surface_id and self.method != "fast":
+            return f"surface_id {self.surface_id!r} needs method 'fast' (the surface memory keeps fast estimates)"
+        if self.surface_id:
+            try:
+                check_surface_id(self.surface_id)
+            except ValueError as err:
+                return str(err)
         if not math.isfinite(self.conservative_sigmas) or self.conservative_sigmas < 0:
             return (f"conservative_sigmas = {self.conservative_sigmas} is not accepted: it must be finite "
                     "and >= 0 (the controller gets mu_s - conservative_sigmas x mu_s_sigma)")
@@ -123,10 +135,14 @@ class RunOutput:
 
 
 class EstimationRun:
-    """Algorithm 1 + eq. 5.3 for one request; `t0` is the sim time of the first tick (s)."""
+    """Algorithm 1 or the fast method + eq. 5.3 for one request; `t0` is the sim time of the first
+    tick (s). `stored` (a fast request's surface from the surface memory, escher_core.friction.
+    surfaces) makes the run a confirmation: the fast method ramps quickly to (mu_s - confirm_sigmas
+    sigma) F_N,d of the stored value and holds it; no slip: the result is the stored surface,
+    confirmed; slip: after the ramp down a full fast estimation follows in the same run."""
 
     def __init__(self, model: RobotModel, request: EstimationRequest, t0: float,
-                 observer_config: ObserverConfig):
+                 observer_config: ObserverConfig, stored=None):
         problem = request.validate()
         if problem:
             raise ValueError(problem)
@@ -139,19 +155,19 @@ class EstimationRun:
             observer_config = replace(observer_config, quasi_static=True, force_cutoff_hz=(
                 request.fast_force_cutoff_hz or observer_config.force_cutoff_hz))
         self.observer = HandForceObserver(model, request.hand, observer_config)
-        if self.fast:      # the calibration is its noise window; the tare zeroes the force
-            self.algorithm = FastEstimation(
-                request.normal_force, request.ramp_rate, t0=t0, noise_time=max(request.calibration_time, 1e-3),
-                max_tangential_force=request.max_tangential_force, timeout=request.timeout,
-                tared=observer_config.force_tare, lag=LowPass.ramp_lag(observer_config.force_cutoff_hz))
+        self.stored = stored if self.fast else None
+        self.confirming = self.stored is not None
+        self.lag = LowPass.ramp_lag(observer_config.force_cutoff_hz)
+        if self.fast:
+            self.algorithm = self.fast_method(t0)
         else:
             self.algorithm = FrictionApproximation(
                 request.normal_force, request.step, period=request.step_period, hold_time=request.hold_time,
                 max_tangential_force=request.max_tangential_force, timeout=request.timeout,
                 t0=t0 + request.calibration_time, back_off=request.back_off,
                 fine_step=request.fine_step or None)
-        self.t_calibrated = t0 + request.calibration_time
-        if request.calibration_time > 0:
+        self.t_calibrated = t0 + self.calibration_time
+        if self.calibration_time > 0:
             self.observer.start_calibration(self.setpoint(0.0))
         self.window: deque[tuple[float, float, float]] = deque()
         self.result: FrictionResult | None = None
@@ -159,6 +175,39 @@ class EstimationRun:
         self.f_t_at_end = 0.0
         self.f_t_desired = 0.0          # N, the newest F_T,d sent
         self.cancel_requested = False
+
+    @property
+    def calibration_time(self) -> float:
+        """s at F_T,d = 0 before the method (the confirmation's is shorter)."""
+        return self.request.confirm_calibration_time if self.confirming else self.request.calibration_time
+
+    def fast_method(self, t0: float) -> FastEstimation:
+        """The fast method from t0: its noise window is the calibration; the tare zeroes the force;
+        a confirmation ramps at confirm_ramp_rate to its ceiling."""
+        r = self.request
+        confirm = {}
+        if self.confirming:
+            confirm = {"confirm_mu": max(1e-6, self.stored.mu_s - r.confirm_sigmas * self.stored.mu_s_sigma),
+                       "confirm_hold": r.confirm_hold_time}
+        return FastEstimation(r.normal_force, r.confirm_ramp_rate if self.confirming else r.ramp_rate, t0=t0,
+                              noise_time=max(self.calibration_time, 1e-3), max_tangential_force=r.max_tangential_force,
+                              timeout=r.timeout, tared=self.observer.tare.enabled, lag=self.lag, **confirm)
+
+    def _confirmation_ended(self, t: float) -> None:
+        """A confirmation's end: confirmed -> the stored surface is the result; else (slip) the
+        full fast estimation follows once F_T,d is back at 0 (`_restart`)."""
+        if self.result.confirmed:
+            s = self.stored
+            self.result = replace(self.result, mu_s=s.mu_s, mu_s_sigma=s.mu_s_sigma, mu_k=s.mu_k,
+                                  mu_k_sigma=s.mu_k_sigma, duration=t - self.t0)
+
+    def _restart(self, tick: SensorTick) -> None:
+        """After a failed confirmation: a full fast estimation from this tick (its own calibration)."""
+        self.confirming = False
+        self.algorithm = self.fast_method(tick.t)
+        self.t_calibrated = tick.t + self.calibration_time
+        self.observer.start_calibration(self.setpoint(0.0))
+        self.result, self.t_end = None, None
 
     def cancel(self) -> None:
         """End Algorithm 1 on the next tick (reason "cancelled"): F_T,d then ramps from its value
@@ -207,8 +256,14 @@ class EstimationRun:
                 self.observer.finish_calibration()     # this tick's force was not tared yet: not fed
             elif alg.update(tick.t, raw_t, raw_n, slip_position=self.slip_position(), momentum=self.momentum()):
                 self.result, self.t_end, self.f_t_at_end = alg.result, tick.t, alg.setpoint
+                if self.confirming:
+                    self._confirmation_ended(tick.t)
+                elif self.stored is not None:     # the full estimate after a failed confirmation
+                    self.result = replace(self.result, duration=tick.t - self.t0)
         if self.result is None and tick.t < self.t_calibrated - 1e-9:   # F_T,d = 0 while the IMU bias is estimated
             phase, f_t_d = "calibrating", 0.0
+        elif self.result is None and self.confirming:
+            phase, f_t_d = "confirming", alg.setpoint
         else:
             if self.observer.calibrating and self.result is None:
                 self.observer.finish_calibration()
@@ -220,6 +275,10 @@ class EstimationRun:
                 fraction = (tick.t - self.t_end) / max(self.request.ramp_down_time, 1e-9)
                 phase = "ramp_down" if fraction < 1.0 else "done"
                 f_t_d = self.f_t_at_end * max(0.0, 1.0 - fraction)
+                if phase == "done" and self.confirming and not self.result.confirmed \
+                        and self.result.reason != CANCELLED:
+                    self._restart(tick)
+                    alg, phase = self.algorithm, "calibrating"
         self.f_t_desired = f_t_d
         f_t_max, f_n_at_max, t_max = ((alg.result.f_t_max, alg.result.f_n_at_max, alg.result.t_max)
                                       if alg.done else alg.running_max)
