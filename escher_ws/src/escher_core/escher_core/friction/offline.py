@@ -57,17 +57,21 @@ def recorded_run(messages: Messages, config: EstimatorConfig | None = None) -> R
     """The first recorded run in the estimator's progress and result messages; what the recording
     does not say (timeout, filter settings) is the estimator's defaults (`config`)."""
     config = config or EstimatorConfig.load()
-    first, result = None, None
+    first, result, confirming = None, None, False
     for topic, _, msg in messages:
         if topic not in ESTIMATE_TOPICS:
             continue
         if first is None:
             first = msg
+        confirming = confirming or (msg.phase == "confirming" and math.isclose(msg.start_time, first.start_time))
         if topic == RESULT and math.isclose(msg.start_time, first.start_time):
             result = msg
     if first is None:
         raise OfflineError(f"the bag has no {PROGRESS} or {RESULT} message: record an estimation run "
                            "(escher launch --record PATH, then escher estimate)")
+    if confirming:
+        raise OfflineError("the recorded run confirmed a remembered surface (surface memory): its stored "
+                           "value is not in the bag, so it is not re-estimated offline")
     method = getattr(first, "method", "") or "steps"     # bags before the fast method: steps
     fast = {"ramp_rate": float(first.ramp_rate), "conservative_sigmas": float(first.conservative_sigmas),
             "surface_id": first.surface_id, "calibration_time": float(first.calibration_time),
