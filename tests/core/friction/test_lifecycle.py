@@ -241,3 +241,17 @@ def test_a_known_surface_is_confirmed_within_a_second():
     assert result.duration <= 1.0
     assert highest == pytest.approx((0.45 - CONFIG.confirm_sigmas * 0.004) * 15.0, abs=0.05)
     assert {"calibrating", "confirming", "ramp_down", "done"} <= phases
+
+
+def test_conservative_cone_and_uncertainty_of_a_result():
+    """The controller gets mu_s - n sigma (never below 0); Algorithm 1's result has no sigma."""
+    from escher_core.estimation.fast import FastResult
+    from escher_core.friction.run import conservative_mu, uncertainty
+    fast = FastResult(mu_s=0.47, f_t_max=7.05, f_n_at_max=15.0, t_max=1.0, duration=1.8, slip_detected=True,
+                      reason="slip", measurements=(), mu_s_sigma=0.004, mu_k=0.35, mu_k_sigma=0.01)
+    assert conservative_mu(fast, 2.0) == pytest.approx(0.462) and conservative_mu(fast, 0.0) == 0.47
+    assert conservative_mu(fast, 1000.0) == 0.0
+    assert uncertainty(fast) == (0.004, 0.35, 0.01)
+    from escher_core.estimation.algorithm1 import FrictionResult
+    steps = FrictionResult(0.4667, 7.0, 15.0, 14.0, 18.5, True, "slip", ())
+    assert conservative_mu(steps, 2.0) == 0.4667 and all(math.isnan(x) for x in uncertainty(steps))
