@@ -54,6 +54,9 @@ def lifecycle(contact: ContactState | None = IN_CONTACT) -> EstimationLifecycle:
     (ContactState("stand_manipulate", ()), {}, RunCode.NOT_IN_CONTACT, "'stand_manipulate'"),
     (ContactState("multi_contact", ("left_hand",)), {}, RunCode.NOT_IN_CONTACT, "right_hand is not in contact"),
     (IN_CONTACT, {"start_time": 1.0}, RunCode.START_TIME_PAST, "in the past"),
+    (IN_CONTACT, {"method": "bisect"}, RunCode.INVALID_REQUEST, "accepted: steps, fast"),
+    (IN_CONTACT, {"method": "fast", "conservative_sigmas": -1.0}, RunCode.INVALID_REQUEST, "conservative_sigmas"),
+    (IN_CONTACT, {"method": "fast", "ramp_rate": float("nan")}, RunCode.INVALID_REQUEST, "ramp_rate"),
 ])
 def test_a_refused_request_says_why_and_changes_nothing(contact, fields, code, says):
     life = lifecycle(contact)
@@ -188,3 +191,67 @@ def test_a_cancelled_run_ramps_the_tangential_setpoint_back_to_zero_then_ends_ca
     assert after[-1][1].ended and life.phase == Phase.CANCELLED
     assert life.outcome() == Outcome(RunCode.CANCELLED, "user")
     assert life.last_output.result.reason == "cancelled" and life.last_output.progress.phase == "done"
+
+
+def test_fast_request_calibrates_then_ramps_at_its_rate():
+    """The fast method's run: F_T,d = 0 over the (shorter) calibration, then the ramp at ramp_rate
+    from its end; a robot that never slips (no hand force seen) reaches max_tangential_force
+    and ends without slip (NO_SLIP), reported by the fast method."""
+    life = lifecycle()
+    req = request(method="fast", ramp_rate=10.0, max_tangential_force=5.0)
+    assert req.calibration_time == CONFIG.fast_calibration_time and req.method == "fast"
+    assert life.accept(req, CONFIG.observer(), newest_tick_time=0.0).ok
+    setpoints, end = [], None
+    for tick in still(1.0, 4000):       # the ramp to 5 N, then ramp_down_time back to 0
+        step = life.on_tick(tick)
+        setpoints.append((tick.t, step.output.setpoint[1], step.output.progress.phase))
+        if step.ended:
+            end = step
+            break
+    t_ramp = 1.0 + CONFIG.fast_calibration_time
+    assert all(f == 0.0 and phase == "calibrating" for t, f, phase in setpoints if t < t_ramp - 1e-9)
+    at = {round(t, 3): f for t, f, _ in setpoints}
+    assert at[round(t_ramp + 0.3, 3)] == pytest.approx(3.0, abs=0.011)
+    assert end is not None and end.aborted
+    outcome = life.outcome()
+    assert outcome.code == RunCode.NO_SLIP and "fast method" in outcome.message
+    assert life.last_output.result.reason == "max_tangential_force"
+
+
+def test_a_known_surface_is_confirmed_within_a_second():
+    """A fast request with a stored surface (escher_core.friction.surfaces) ramps at
+    confirm_ramp_rate to (mu_s - confirm_sigmas sigma) F_N,d, holds it; the palm never moves
+    (a robot standing still), so the surface is confirmed: the result is the stored value, OK,
+    within 1 s of robot time (calibration included)."""
+    from escher_core.friction.surfaces import Surface
+    stored = Surface("table", 0.45, 0.004, 0.33, 0.01, 1, 0, 0.0)
+    life = lifecycle()
+    req = request(method="fast", surface_id="table")
+    assert life.accept(req, CONFIG.observer(), newest_tick_time=0.0, stored=stored).ok
+    phases, highest = set(), 0.0
+    for tick in still(1.0, 3000):
+        step = life.on_tick(tick)
+        phases.add(step.output.progress.phase)
+        highest = max(highest, step.output.setpoint[1])
+        if step.ended:
+            break
+    result = life.last_output.result
+    assert life.outcome().ok and "confirmed" in life.outcome().message
+    assert result.confirmed and result.mu_s == 0.45 and result.mu_s_sigma == 0.004 and result.mu_k == 0.33
+    assert result.duration <= 1.0
+    assert highest == pytest.approx((0.45 - CONFIG.confirm_sigmas * 0.004) * 15.0, abs=0.05)
+    assert {"calibrating", "confirming", "ramp_down", "done"} <= phases
+
+
+def test_conservative_cone_and_uncertainty_of_a_result():
+    """The controller gets mu_s - n sigma (never below 0); Algorithm 1's result has no sigma."""
+    from escher_core.estimation.fast import FastResult
+    from escher_core.friction.run import conservative_mu, uncertainty
+    fast = FastResult(mu_s=0.47, f_t_max=7.05, f_n_at_max=15.0, t_max=1.0, duration=1.8, slip_detected=True,
+                      reason="slip", measurements=(), mu_s_sigma=0.004, mu_k=0.35, mu_k_sigma=0.01)
+    assert conservative_mu(fast, 2.0) == pytest.approx(0.462) and conservative_mu(fast, 0.0) == 0.47
+    assert conservative_mu(fast, 1000.0) == 0.0
+    assert uncertainty(fast) == (0.004, 0.35, 0.01)
+    from escher_core.estimation.algorithm1 import FrictionResult
+    steps = FrictionResult(0.4667, 7.0, 15.0, 14.0, 18.5, True, "slip", ())
+    assert conservative_mu(steps, 2.0) == 0.4667 and all(math.isnan(x) for x in uncertainty(steps))
