@@ -72,8 +72,10 @@ def test_cli_estimate_of_a_bag_without_an_estimation_run_is_one_line(tmp_path):
     """A bag whose progress messages hold no usable request (step 0): exit 1, one line naming the bag."""
     path = big_bag(tmp_path / "big", n=500)
     out = escher("estimate", "--json", str(path))
-    assert out.returncode == 1 and "Traceback" not in out.stderr and out.stdout == ""
+    assert out.returncode == 1 and "Traceback" not in out.stderr
     assert out.stderr.count("\n") == 1 and str(path / "big.mcap") in out.stderr and "step = 0.0" in out.stderr
+    error = json.loads(out.stdout)      # with --json the error is also one JSON object on stdout
+    assert error["success"] is False and "step = 0.0" in error["error"]
 
 
 @pytest.mark.parametrize("path", SAMPLES, ids=lambda p: p.name)

@@ -11,12 +11,14 @@ import importlib
 import sys
 from importlib import metadata
 
+from escher_bringup.commands import output
+
 # sub-command modules, imported lazily so that `escher three-link` does not load rclpy
 COMMANDS = ("three_link", "launch", "estimate", "demo", "walk", "bag", "view", "support_region")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = output.ArgumentParser(
         prog="escher", description="ESCHER whole-body control and friction estimation")
     parser.add_argument("--version", action="version", version=f"escher {version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
@@ -38,6 +40,7 @@ def version() -> str:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
+    output.ArgumentParser.json_requested = "--json" in (sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()

@@ -6,14 +6,16 @@ stderr with exit status 1, never a traceback. A truncated bag (a recorder killed
 read from its complete chunks: the command prints what they hold, one line
 `escher bag <cmd>: warning: bag <file>: truncated ...: recovered N messages, S s ...` on stderr,
 and exits with status 1 (the bag is damaged, the output covers only the recovered part).
+With --json the output is strict JSON (null for a NaN) and an error is also
+{"success": false, "error": ...} on stdout.
 """
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 
+from escher_bringup.commands import output
 from escher_core import topics
 
 # bags store resolved names
@@ -61,6 +63,7 @@ def _guarded(func):
             return func(args)
         except BagError as err:
             print(f"escher bag {args.bag_command}: error: {err}", file=sys.stderr)
+            output.json_error(args, str(err))
             return EXIT_BAG_ERROR
         except BrokenPipeError:  # e.g. `escher bag info X | head`: the reader went away
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
@@ -89,7 +92,7 @@ def run_info(args: argparse.Namespace) -> int:
     from escher_core.bag import bag_info
     info = bag_info(args.path, verify=not args.no_verify, recover=True)
     if args.json:
-        print(json.dumps(info.as_dict(), indent=2))
+        print(output.dumps(info.as_dict(), indent=2))
         return _truncated(args, info.path, info.truncation)
     print(f"bag:       {info.path}")
     print(f"duration:  {info.duration:.3f} s")
@@ -177,9 +180,10 @@ def run_estimate(args: argparse.Namespace) -> int:
         except ValueError as err:  # OfflineError: the bag lacks what the estimate needs
             cut = f" [{truncation.describe()}]" if truncation else ""
             print(f"escher bag estimate: error: bag {reader.path}: {err}{cut}", file=sys.stderr)
+            output.json_error(args, f"bag {reader.path}: {err}{cut}")
             return EXIT_BAG_ERROR
     if args.json:
-        print(json.dumps(result, indent=2, default=float))
+        print(output.dumps(result, indent=2))
     else:
         for key, value in result.items():
             print(f"{key}: {value}")

@@ -10,12 +10,12 @@ motion manager published before the estimate and after it.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 import time
 from pathlib import Path
 
+from escher_bringup.commands import output
 from escher_bringup.commands.estimate import add_estimate_arguments, estimate_request, print_progress
 from escher_bringup.commands.launch import add_sensor_arguments, graph_nodes
 from escher_bringup.commands.view import add_view_arguments
@@ -151,7 +151,7 @@ def run(args: argparse.Namespace) -> int:
     if walk is not None:
         out["walk_in"] = walk
     if args.json:
-        print(json.dumps(out))
+        print(output.dumps(out))
     else:
         for key, value in out.items():
             print(f"{key:22s} {value}")

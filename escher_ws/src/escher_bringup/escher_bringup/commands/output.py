@@ -2,6 +2,7 @@
 a command run with --json also gives as one JSON object on stdout."""
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import sys
@@ -16,8 +17,8 @@ def strict(value):
         return {k: strict(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
         return [strict(v) for v in value]
-    if hasattr(value, "item") and callable(value.item):   # a numpy scalar
-        return strict(value.item())
+    if hasattr(value, "tolist") and callable(value.tolist):   # a numpy scalar or array
+        return strict(value.tolist())
     return value
 
 
@@ -30,6 +31,25 @@ def error(args, command: str, message: str, status: int = 1) -> int:
     """One line `escher <command>: <message>` on stderr and, with --json, {"success": false,
     "error": message} on stdout; returns `status`."""
     print(f"escher {command}: {message}", file=sys.stderr)
-    if getattr(args, "json", False):
-        print(dumps({"success": False, "error": message}))
+    json_error(args, message)
     return status
+
+
+def json_error(args, message: str) -> None:
+    """With --json (args.json true), {"success": false, "error": message} on stdout."""
+    if getattr(args, "json", False):
+        print(dumps({"success": False, "error": message}), flush=True)
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse's parser whose usage errors, when the command line asks for --json, also print
+    {"success": false, "error": ...} on stdout (the usage and message still go to stderr, exit 2).
+    Its sub-command parsers are of this class too (argparse makes them of the parent's class);
+    `escher_bringup.cli.main` sets json_requested from the command line before parsing it."""
+
+    json_requested = False
+
+    def error(self, message: str):
+        if ArgumentParser.json_requested:
+            print(dumps({"success": False, "error": f"{self.prog}: {message}"}), flush=True)
+        super().error(message)

@@ -9,9 +9,10 @@ one: an infeasible set says so and reports area 0), 2 for bad input (one line on
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
+
+from escher_bringup.commands import output
 
 EXIT_BAD_INPUT = 2
 
@@ -35,8 +36,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run, _parser=p)
 
 
-def _bad(msg: str) -> int:
+def _bad(args, msg: str) -> int:
+    """One line on stderr (and, with --json, {"success": false, "error": msg} on stdout)."""
     print(f"escher support-region: error: {msg}", file=sys.stderr)
+    output.json_error(args, msg)
     return EXIT_BAD_INPUT
 
 
@@ -57,7 +60,7 @@ def _check(args) -> str | None:
 def run(args: argparse.Namespace) -> int:
     problem = _check(args)
     if problem:
-        return _bad(problem)
+        return _bad(args, problem)
     return _run_table(args) if args.table else _run_contacts(args)
 
 
@@ -67,7 +70,7 @@ def _run_contacts(args) -> int:
     try:
         mass, contacts = load_contacts(args.contacts)
     except ContactFileError as err:
-        return _bad(str(err))
+        return _bad(args, str(err))
     pyramid = args.friction or "inner"
     region = support_region(contacts, mass, pyramid)
     out = region.summary()
@@ -77,7 +80,7 @@ def _run_contacts(args) -> int:
         out["plot_areas_m2"] = plot_contacts(contacts, mass, args.plot, pyramid)
         out["plot"] = args.plot
     if args.json:
-        print(json.dumps(out))
+        print(output.dumps(out))
         return 0
     if region.status == "ok":
         print(f"static CoM region of {len(contacts)} contacts ({pyramid} pyramid, {mass:g} kg): "
@@ -110,7 +113,7 @@ def _run_table(args) -> int:
         _plot_table(args.plot)
         table["plot"] = args.plot
     if args.json:
-        print(json.dumps(table))
+        print(output.dumps(table))
         return 0
     print("Support-region growth (%), thesis Fig. 5.1 and 5.14: the thesis's figure, its own "
           "construction (eq. 5.8, 5.9) and the exact region (inner / outer pyramid)")

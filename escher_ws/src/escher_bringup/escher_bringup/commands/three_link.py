@@ -7,11 +7,10 @@
 from __future__ import annotations
 
 import argparse
-import json
-import math
 import sys
 import time
 
+from escher_bringup.commands import output
 from escher_bringup.commands.validate import finite_nonnegative, finite_positive
 
 AGREE = 0.001   # Table 5.1 acceptance: |ours - thesis| <= 0.001
@@ -64,10 +63,6 @@ def _check(args: argparse.Namespace) -> None:
         p.error(f"argument --mu-k: must not exceed --mu-s ({args.mu_k} > {args.mu_s})")
 
 
-def _clean(d: dict) -> dict:
-    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in d.items()}
-
-
 def _run_one(args) -> int:
     from escher_core.three_link import run_three_link
     run = run_three_link(args.mu_s, args.mu_k, args.normal_force, args.step, period=args.period,
@@ -78,7 +73,7 @@ def _run_one(args) -> int:
         plot_run(run, args.plot)
         s["plot"] = args.plot
     if args.json:
-        print(json.dumps(_clean(s)))
+        print(output.dumps(s))
     else:
         print(f"mu_s estimate {s['mu_s_estimate']:.5f} (true {s['mu_s_true']:g}, "
               f"error {s['error_percent']:+.3f}%)")
@@ -102,7 +97,7 @@ def _run_table(args) -> int:
     out = []
     for row, run in rows:
         s = run.summary()
-        out.append(_clean({
+        out.append({
             "simulation": row["simulation"], "normal_force": row["normal_force"],
             "step": row["step"], "mu_s_true": row["mu_s"], "mu_k_true": row["mu_k"],
             "thesis_mu_s": row["thesis_mu_s"], "mu_s_estimate": s["mu_s_estimate"],
@@ -110,14 +105,14 @@ def _run_table(args) -> int:
             "agrees": abs(s["mu_s_estimate"] - row["thesis_mu_s"]) <= AGREE + 1e-12,
             "error_percent": s["error_percent"], "f_t_max": s["f_t_max"],
             "f_n_at_max": s["f_n_at_max"], "duration_s": s["duration_s"],
-            "slip_detected": s["slip_detected"], "reason": s["reason"]}))
+            "slip_detected": s["slip_detected"], "reason": s["reason"]})
     wall = time.perf_counter() - start
     if args.plot:
         from escher_core.three_link.plot import plot_table
         plot_table(rows, args.plot)
     ok = all(r["agrees"] for r in out)
     if args.json:
-        print(json.dumps({"rows": out, "all_agree": ok, "wall_time_s": wall,
+        print(output.dumps({"rows": out, "all_agree": ok, "wall_time_s": wall,
                           **({"plot": args.plot} if args.plot else {})}))
     else:
         print(f"{'sim':>4s} {'F_N,d':>6s} {'k':>5s} {'mu_s':>8s} {'mu_k':>8s} {'thesis':>7s} "

@@ -10,11 +10,11 @@ meant to end where it started relative to the stance frame, carried to the goal.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 import time
 
+from escher_bringup.commands import output
 from escher_bringup.commands.validate import finite_nonnegative, finite_number
 from escher_core import paths
 
@@ -61,13 +61,12 @@ def run(args: argparse.Namespace) -> int:
             result = session.walk_to(*goal, step_length=args.step_length, step_duration=args.step_duration,
                                      push_newtons=args.push_newtons, settle=args.settle, plot=args.plot, say=say)
         except GraphError as err:
-            print(f"escher walk: {err}", file=sys.stderr)
-            return 1
+            return output.error(args, "walk", str(err))
         finally:
             session.close()
     result["wall_time_s"] = time.monotonic() - wall0
     if args.json:
-        print(json.dumps(result))
+        print(output.dumps(result))
     else:
         for key, value in result.items():
             print(f"{key:28s} {value}")
