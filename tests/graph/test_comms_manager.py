@@ -9,6 +9,7 @@ import sys
 
 import numpy as np
 import pytest
+import yaml
 from escher_interfaces.srv import ApplyWrench
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
@@ -16,7 +17,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
-from escher_core import topics
+from escher_core import paths, topics
 from tests.graph.support import NodeProcess, Probe, ros_env, domain
 
 pytestmark = pytest.mark.dds
@@ -101,6 +102,25 @@ def test_imu_reads_plus_g_at_rest(graph):
     _, _, got = graph
     az = np.array([m.linear_acceleration.z for m in got["imu"]])
     assert np.mean(az) == pytest.approx(9.81, abs=0.2)
+
+
+def test_imu_covariances_are_the_realistic_profiles(graph):
+    """The Imu message over DDS carries the sensor model's covariances (REP 145): the per-sample
+    noise variances of config/sensors_realistic.yaml at the 1 kHz sample rate on the diagonal, the
+    filter's tilt from the accelerometer bias, and a yaw variance that grows (the yaw drifts)."""
+    imu = yaml.safe_load(paths.config("sensors_realistic.yaml").read_text())["imu"]
+    rate = 1000.0                                       # Hz, control_rate (1 kHz stamps above)
+    _, _, got = graph
+    first, last = got["imu"][0], got["imu"][-1]
+    accel = np.array(last.linear_acceleration_covariance).reshape(3, 3)
+    gyro = np.array(last.angular_velocity_covariance).reshape(3, 3)
+    assert np.allclose(np.diag(accel), imu["accel_noise_density"] ** 2 * rate, rtol=1e-9)
+    assert np.allclose(np.diag(gyro), imu["gyro_noise_density"] ** 2 * rate, rtol=1e-9)
+    assert np.count_nonzero(accel - np.diag(np.diag(accel))) == 0
+    orientation = np.array(last.orientation_covariance).reshape(3, 3)
+    assert np.allclose(orientation[:2, :2], np.diag([(imu["accel_bias_std"] / G) ** 2] * 2), rtol=1e-6)
+    assert first.orientation_covariance[0] > 0                         # levelled before the window
+    assert last.orientation_covariance[8] > first.orientation_covariance[8] > 0              # the yaw drifts
 
 
 def joint_positions(got) -> np.ndarray:

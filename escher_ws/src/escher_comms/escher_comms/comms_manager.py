@@ -15,6 +15,9 @@ nominal stance (stand-prep) and the loop does not wait. In lockstep a slow contr
 for; one whose command publisher has gone is dropped after `command_timeout` s (wall time), one
 that is matched but silent for STALL_TIMEOUTS times that, and the robot goes back to joint hold.
 
+The Imu message carries the covariances of the sensor model (escher_core/sim/hardware/covariance.py:
+the per-sample noise variances; the orientation's grows with the yaw drift of the IMU's own filter).
+
 Names (escher_core.topics, relative; /clock absolute): published /clock, joint_states,
 left_ankle_ft/wrench, right_ankle_ft/wrench, pelvis_imu/imu; for tests and plots only:
 ground_truth/pelvis/odom (the true floating base; the estimate, pelvis/odom, is the state
@@ -215,7 +218,11 @@ class CommsManager(Node):
         self.msg_clock = Clock()
         self.msg_gt_odom = Odometry(header=Header(frame_id=names.WORLD_FRAME), child_frame_id=names.BASE_FRAME)
         self.msg_ft = {f: WrenchStamped(header=Header(frame_id=names.ANKLE_FT_FRAMES[f])) for f in names.FEET}
-        self.msg_imu = Imu(header=Header(frame_id=names.IMU_FRAME))
+        # covariances from the sensor model (escher_core/sim/hardware/covariance.py, REP 145)
+        self.imu_covariance = self.hardware.imu_covariance()
+        self.msg_imu = Imu(header=Header(frame_id=names.IMU_FRAME),
+                           linear_acceleration_covariance=self.imu_covariance.linear_acceleration,
+                           angular_velocity_covariance=self.imu_covariance.angular_velocity)
         self.msg_joints = JointState(name=self.joint_names)
         self.msg_gt_wrench = {h: WrenchStamped(header=Header(frame_id=names.CONTACT_FRAMES[h])) for h in names.HANDS}
         self.msg_gt_slip = {h: Vector3Stamped(header=Header(frame_id=names.CONTACT_FRAMES[h])) for h in names.HANDS}
@@ -241,6 +248,7 @@ class CommsManager(Node):
         fill_vector(imu.linear_acceleration, reading.specific_force)
         fill_vector(imu.angular_velocity, reading.angular_velocity)
         fill_quaternion(imu.orientation, reading.orientation)
+        imu.orientation_covariance = self.imu_covariance.orientation(self.hardware.imu_aligned_for)
         publish_if_heard(self.pub_imu, imu)
 
         # joint states after the sensors a controller may use: a controller answers a tick once it

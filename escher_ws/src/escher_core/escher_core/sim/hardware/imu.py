@@ -60,6 +60,11 @@ class ImuModel:
         self._q_wxyz: np.ndarray | None = None
         self._aligned_at: float | None = None     # s of samples since levelling
 
+    @property
+    def aligned_for(self) -> float | None:
+        """s of samples since the filter levelled (None: not yet, its orientation is the heading alone)."""
+        return self._aligned_at
+
     def read(self, truth: ImuReading) -> ImuReading:
         """The sensor's reading of the true `truth` (its orientation is used only for the heading
         at the first sample)."""

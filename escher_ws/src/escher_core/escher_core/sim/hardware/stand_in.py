@@ -19,6 +19,7 @@ import numpy as np
 
 from escher_core import paths
 from escher_core.model.names import SIDES
+from escher_core.sim.hardware.covariance import ImuCovariance, imu_covariance
 from escher_core.sim.hardware.encoders import EffortSensors, JointEncoders
 from escher_core.sim.hardware.force_torque import ForceTorqueErrors
 from escher_core.sim.hardware.imu import ImuModel
@@ -59,6 +60,16 @@ class HardwareStandIn:
                    if pr.force_torque is not None else None)
         self.imu = ImuModel(pr.imu, self.dt, rngs["imu"]) if pr.imu is not None else None
         self._last: HardwareReading | None = None
+
+    def imu_covariance(self) -> ImuCovariance:
+        """The covariances of the IMU readings this stand-in gives (hardware/covariance.py)."""
+        return imu_covariance(self.profile, self.world.scenario.noise, self.dt)
+
+    @property
+    def imu_aligned_for(self) -> float | None:
+        """s since the modelled IMU's filter levelled (None: not yet); 0.0 for the simulator's IMU
+        (the ideal profile), whose orientation is the truth from the start."""
+        return self.imu.aligned_for if self.imu is not None else 0.0
 
     def read(self) -> HardwareReading:
         """The sample at the world's current time (the same object if already read at this time).
