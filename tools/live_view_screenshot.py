@@ -8,7 +8,9 @@ Starts the demo with --view on a free port, opens the page in headless Chromium 
 chromium, driven as tests/graph/test_live_view.py drives it) as soon as it is served, and once the
 demo says the hand is loaded and the estimate runs ("[demo] estimating"), takes a screenshot every
 few seconds of the estimation; the last one taken before the estimate ends is written to the
-output. The demo then finishes by itself (Ctrl-C after a timeout). Exit status 0 with the figure,
+output (the cone drawn then is the controller's while probing: friction_estimator's probe_friction,
+mu 2.0, wide open so that the controller can push past the surface's cone). The demo then finishes
+by itself (Ctrl-C after a timeout). Exit status 0 with the figure,
 1 without (the reason on stderr).
 """
 from __future__ import annotations
