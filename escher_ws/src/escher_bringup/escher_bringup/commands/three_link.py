@@ -10,11 +10,10 @@
 from __future__ import annotations
 
 import argparse
-import json
-import math
 import sys
 import time
 
+from escher_bringup.commands import output
 from escher_bringup.commands.validate import finite_nonnegative, finite_positive
 from escher_core.estimation import METHODS
 
@@ -81,10 +80,6 @@ def _check(args: argparse.Namespace) -> None:
         p.error(f"argument --mu-k: must not exceed --mu-s ({args.mu_k} > {args.mu_s})")
 
 
-def _clean(d: dict) -> dict:
-    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in d.items()}
-
-
 def _run_one(args) -> int:
     from escher_core.three_link import run_three_link
     run = run_three_link(args.mu_s, args.mu_k, args.normal_force, args.step, period=args.period,
@@ -96,7 +91,7 @@ def _run_one(args) -> int:
         plot_run(run, args.plot)
         s["plot"] = args.plot
     if args.json:
-        print(json.dumps(_clean(s)))
+        print(output.dumps(s))
     else:
         print(f"mu_s estimate {s['mu_s_estimate']:.5f} (true {s['mu_s_true']:g}, "
               f"error {s['error_percent']:+.3f}%)")
@@ -123,7 +118,7 @@ def _run_table(args) -> int:
     out = []
     for row, run in rows:
         s = run.summary()
-        out.append(_clean({
+        out.append({
             "simulation": row["simulation"], "normal_force": row["normal_force"],
             "step": row["step"], "mu_s_true": row["mu_s"], "mu_k_true": row["mu_k"],
             "thesis_mu_s": row["thesis_mu_s"], "mu_s_estimate": s["mu_s_estimate"],
@@ -131,14 +126,14 @@ def _run_table(args) -> int:
             "agrees": abs(s["mu_s_estimate"] - row["thesis_mu_s"]) <= AGREE + 1e-12,
             "error_percent": s["error_percent"], "f_t_max": s["f_t_max"],
             "f_n_at_max": s["f_n_at_max"], "duration_s": s["duration_s"],
-            "slip_detected": s["slip_detected"], "reason": s["reason"]}))
+            "slip_detected": s["slip_detected"], "reason": s["reason"]})
     wall = time.perf_counter() - start
     if args.plot:
         from escher_core.three_link.plot import plot_table
         plot_table(rows, args.plot)
     ok = all(r["agrees"] for r in out)
     if args.json:
-        print(json.dumps({"rows": out, "all_agree": ok, "wall_time_s": wall,
+        print(output.dumps({"rows": out, "all_agree": ok, "wall_time_s": wall,
                           **({"plot": args.plot} if args.plot else {})}))
     else:
         print(f"{'sim':>4s} {'F_N,d':>6s} {'k':>5s} {'mu_s':>8s} {'mu_k':>8s} {'thesis':>7s} "
@@ -161,17 +156,17 @@ def _run_fast_table(args) -> int:
     out = []
     for row, run in rows:
         s = run.summary()
-        out.append(_clean({
+        out.append({
             "simulation": row["simulation"], "normal_force": row["normal_force"],
             "mu_s_true": row["mu_s"], "mu_k_true": row["mu_k"], "method": "fast",
             **{key: s[key] for key in ("mu_s_estimate", "error_percent", "mu_s_sigma", "mu_k_estimate",
                                        "mu_k_sigma", "mu_k_error_percent", "f_t_max", "f_n_at_max",
                                        "duration_s", "slip_detected", "reason", "rate")},
-            "agrees": bool(s["slip_detected"] and abs(s["error_percent"]) <= FAST_AGREE)}))
+            "agrees": bool(s["slip_detected"] and abs(s["error_percent"]) <= FAST_AGREE)})
     wall = time.perf_counter() - start
     ok = all(r["agrees"] for r in out)
     if args.json:
-        print(json.dumps({"rows": out, "all_agree": ok, "wall_time_s": wall}))
+        print(output.dumps({"rows": out, "all_agree": ok, "wall_time_s": wall}))
     else:
         print(f"{'sim':>4s} {'F_N,d':>6s} {'mu_s':>8s} {'ours':>8s} {'error%':>8s} {'sigma':>8s} "
               f"{'mu_k':>8s} {'ours':>8s} {'dur s':>6s}  agrees")
