@@ -2,6 +2,8 @@
 with its own clock, and neither sees the other's robot."""
 from __future__ import annotations
 
+import os
+import signal
 import subprocess
 import sys
 
@@ -27,7 +29,8 @@ def graphs():
     for ns in SPACES:
         log = open(LOGS / f"launch{ns.replace('/', '_')}.log", "w")
         procs.append((subprocess.Popen([sys.executable, "-m", "escher_bringup.cli", "launch", "--namespace", ns],
-                                       env=ros_env(domain("namespaces")), stdout=log, stderr=subprocess.STDOUT), log))
+                                       env=ros_env(domain("namespaces")), stdout=log, stderr=subprocess.STDOUT,
+                                       start_new_session=True), log))   # its own process group: killpg below
     probe = Probe(domain("namespaces"))
     states = {ns: [] for ns in SPACES}
     for ns in SPACES:
@@ -37,11 +40,12 @@ def graphs():
     finally:
         probe.close()
         for proc, log in procs:
-            proc.send_signal(subprocess.signal.SIGINT)
+            proc.send_signal(signal.SIGINT)
             try:
                 proc.wait(30)
             except subprocess.TimeoutExpired:
-                proc.kill()
+                os.killpg(proc.pid, signal.SIGKILL)   # the launcher and the nodes it started
+                proc.wait(5)
             log.close()
 
 

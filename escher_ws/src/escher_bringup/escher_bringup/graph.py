@@ -17,6 +17,7 @@ import signal
 import subprocess
 import sys
 import threading
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -122,17 +123,21 @@ class Graph:
         return path.read_text() if path.exists() else ""
 
     def stop(self, timeout: float = 15.0) -> None:
-        # the recorder last, so that it records the others' final messages
-        order = sorted(self.procs, key=lambda n: n == topics.BAG_RECORDER)
-        for name in order:
-            proc = self.procs[name]
-            if proc.poll() is None:
-                proc.send_signal(signal.SIGINT)
-            try:
-                proc.wait(timeout)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait(5)
+        """SIGINT to every node at once, SIGKILL to those still running after `timeout` s (wall);
+        the recorder last, so that it records the others' final messages."""
+        nodes = [n for n in self.procs if n != topics.BAG_RECORDER]
+        for group in (nodes, [n for n in self.procs if n == topics.BAG_RECORDER]):
+            procs = [self.procs[n] for n in group]
+            for proc in procs:
+                if proc.poll() is None:
+                    proc.send_signal(signal.SIGINT)
+            deadline = time.monotonic() + timeout
+            for proc in procs:
+                try:
+                    proc.wait(max(0.0, deadline - time.monotonic()))
+                except subprocess.TimeoutExpired:
+                    proc.kill()
+                    proc.wait(5)
         for thread in self.threads:
             thread.join(2)
 
