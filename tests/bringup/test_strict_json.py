@@ -60,6 +60,8 @@ def test_a_bag_error_with_json_is_a_json_object_on_stdout(tmp_path):
      "must not exceed"),
     (["three-link", "--json", "--mu-s", "nan"], "--mu-s must be finite"),
     (["support-region", "--json"], "exactly one of --contacts"),
+    (["demo", "--json", "--mu-s", "0.3", "--mu-k", "0.4"], "must not exceed"),   # refused before any node starts
+    (["demo", "--json", "--hand", "left_hand"], "accepted --hand: right_hand"),
 ])
 def test_bad_arguments_with_json_are_a_json_object_on_stdout(argv, says):
     out = escher(*argv)

@@ -74,11 +74,9 @@ def support_areas(client, hand: str, normal_force: float, mu_before: float, mu_a
 
 def run(args: argparse.Namespace) -> int:
     if args.mu_k > args.mu_s:
-        print("escher demo: --mu-k must not exceed --mu-s", file=sys.stderr)
-        return 2
+        return output.error(args, "demo", "--mu-k must not exceed --mu-s", 2)
     if args.hand != BOX_HAND:
-        print(f"escher demo: the box scene puts {BOX_HAND} on the box; accepted --hand: {BOX_HAND}", file=sys.stderr)
-        return 2
+        return output.error(args, "demo", f"the box scene puts {BOX_HAND} on the box; accepted --hand: {BOX_HAND}", 2)
     from escher_bringup.client import GraphClient, GraphError
     from escher_bringup.graph import Graph
 
@@ -137,8 +135,7 @@ def run(args: argparse.Namespace) -> int:
             client.wait_sim(1.5)
             fell = client.motion_state is not None and client.motion_state.behavior == "fall"
         except GraphError as err:
-            print(f"escher demo: {err}", file=sys.stderr)
-            return 1
+            return output.error(args, "demo", str(err))
     mu = float(response.mu_s)
     out = {
         "success": bool(response.success), "mu_s_estimate": mu, "mu_s_true": args.mu_s, "mu_k_true": args.mu_k,
