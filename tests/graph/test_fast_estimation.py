@@ -1,6 +1,6 @@
 """The fast method on the whole graph (issue 16): `escher demo --method fast` for true mu_s off any
-step grid in [0.25, 0.9] (mu_k between 0.6 and 0.9 of it), the scenario's sensor profile
-(realistic): error at most 1 % and never above the truth by more than 1 %, duration_s (robot
+step grid in [0.25, 0.9] (mu_k between 0.6 and 0.9 of it), the demo's sensor profile (the box
+scene's: ideal; on realistic the method is about -0.01 today, docs/usage.md): error at most 1 % and never above the truth by more than 1 %, duration_s (robot
 time from the request's first tick to the result, calibration included) at most 3 s, mu_k within
 5 %; the recorded run re-estimates offline to the live value (1e-6)."""
 from __future__ import annotations
