@@ -25,6 +25,7 @@ from tests.graph.support import NodeProcess, Probe, domain
 pytestmark = pytest.mark.dds
 DOMAIN = domain("control_node")
 SETTLE = 0.5
+SETTLE_WALL = 15.0     # s of wall time, the controller's settle_wall_time in the contact-set test
 
 
 def t_of(msg) -> float:
@@ -126,7 +127,7 @@ def test_node_follows_the_motion_managers_contact_set():
                          {"scenario": "standing", "use_sim_time": True}) as comms, \
              NodeProcess("escher_state.state_estimator", domain("control_node_no_motion_manager")), \
              NodeProcess("escher_control.momentum_controller", domain("control_node_no_motion_manager"),
-                         {"settle_time": SETTLE, "settle_wall_time": 4.0, "use_sim_time": True}) as ctrl:
+                         {"settle_time": SETTLE, "settle_wall_time": SETTLE_WALL, "use_sim_time": True}) as ctrl:
             started = time.monotonic()
             qos = QoSProfile(depth=100000, reliability=ReliabilityPolicy.RELIABLE)
             got = {"status": [], "cmd": [], "js": []}
@@ -135,9 +136,10 @@ def test_node_follows_the_motion_managers_contact_set():
             probe.node.create_subscription(JointState, topics.JOINT_STATES, got["js"].append, qos)
             assert probe.spin_until(lambda: got["js"] and t_of(got["js"][-1]) > SETTLE + 1.0, 120), comms.output()
             # once the controller's subscription has matched, the latched set reaches it; wait past
-            # the settle time and the 4 s settle wall time
+            # the settle time and the settle wall time (long enough for discovery on a busy 2-core
+            # machine: in one CI run the first joint state reached the controller 3 s after its start)
             assert probe.spin_until(lambda: pub.get_subscription_count() >= 1, 60)
-            probe.spin_until(lambda: False, max(1.0, started + 6.0 - time.monotonic()))
+            probe.spin_until(lambda: False, max(1.0, started + SETTLE_WALL + 2.0 - time.monotonic()))
             assert not got["cmd"] and not got["status"], "controller commanded although the contact set is empty: " + ctrl.output()
             t_on = t_of(got["js"][-1])
             pub.publish(ContactSet(names=["left_foot", "right_foot"], weights=[1.0, 1.0]))
