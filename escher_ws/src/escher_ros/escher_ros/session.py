@@ -2,6 +2,8 @@
 `escher` command's client, a test's probe): spin until something holds, call a service."""
 from __future__ import annotations
 
+import signal
+import threading
 import time
 
 import rclpy
@@ -13,6 +15,41 @@ from escher_core import topics
 
 class SessionError(RuntimeError):
     """A service was not there or did not answer (the message says which)."""
+
+
+class _Interrupts:
+    """Ctrl-C while a call waits, counted by a SIGINT handler instead of raised where it lands.
+
+    The default handler raises KeyboardInterrupt wherever the interpreter is, and inside rclpy's
+    take_message pybind11 turns it into a RuntimeError ("Unable to convert call argument"), so the
+    first Ctrl-C is only counted here and acted on from the spin loop (`pending`); a second one
+    raises KeyboardInterrupt as usual. Off the main thread (no handler can be set) it does nothing."""
+
+    def __init__(self):
+        self.count = 0
+        self.acted = 0
+        self.previous = None
+
+    def _handler(self, signum, frame) -> None:
+        self.count += 1
+        if self.count > 1:
+            raise KeyboardInterrupt
+
+    def pending(self) -> bool:
+        """True once for the first Ctrl-C that has not been acted on."""
+        if self.count > self.acted:
+            self.acted = self.count
+            return True
+        return False
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            self.previous = signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.previous is not None:
+            signal.signal(signal.SIGINT, self.previous)
 
 
 class Session:
@@ -50,19 +87,20 @@ class Session:
             if not client.wait_for_service(timeout_sec=min(timeout, 60.0)):
                 raise SessionError(f"service {name} is not available{self.unavailable}")
             future = client.call_async(request)
+            interrupted = _Interrupts() if on_interrupt is not None else None
 
             def done() -> bool:
+                if interrupted is not None and interrupted.pending():
+                    on_interrupt()
                 if on_spin is not None:
                     on_spin()
                 return future.done()
 
-            try:
+            if interrupted is None:
                 answered = self.spin_until(done, timeout)
-            except KeyboardInterrupt:
-                if on_interrupt is None:
-                    raise
-                on_interrupt()
-                answered = self.spin_until(done, timeout)
+            else:
+                with interrupted:
+                    answered = self.spin_until(done, timeout)
             if not answered:
                 raise SessionError(f"service {name} did not answer within {timeout} s")
             return future.result()
