@@ -32,10 +32,10 @@ def test_the_strict_parser_refuses_nan():
         strict_loads(json.dumps({"x": float("nan")}))
 
 
-@pytest.mark.skipif(not SAMPLE.exists(), reason="the sample bag bags/escher_k2_estimate.mcap is absent")
 def test_bag_estimate_of_a_run_cut_before_its_result_says_null(tmp_path):
     """A recording that ends before the live result was published: the re-estimate has no live
-    mu_s to compare with (NaN inside), which the JSON says as null."""
+    mu_s to compare with (NaN inside), which the JSON says as null. The sample bag ships in bags/."""
+    assert SAMPLE.exists(), f"the shipped sample bag {SAMPLE} is missing"
     cut = tmp_path / "no_result.mcap"
     trim_bag(SAMPLE, cut, [t for t in RUN_TOPICS if t != RESULT], 0, 2 ** 62)
     out = escher("bag", "estimate", "--json", str(cut))
