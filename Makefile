@@ -40,7 +40,7 @@ demo: setup
 	$(VENV)/bin/escher demo
 
 test: setup
-	$(VENV)/bin/pytest -q -ra
+	$(VENV)/bin/pytest -q -ra --durations=30
 
 bench: setup
 	$(PY) tools/bench_physics.py
