@@ -132,9 +132,15 @@ friction_estimator:
   confirm_sigmas:
     type: double
     default_value: 2.0
-    description: "a request for a known surface (surface_id) confirms it: ramp to (stored mu_s - confirm_sigmas x its sigma) x F_N,d and hold; no slip: confirmed, slip: a full fast estimation follows"
+    description: "a request for a known surface (surface_id) confirms it: ramp to ((1 - confirm_margin) x stored mu_s - confirm_sigmas x its sigma) x F_N,d and hold; no slip: confirmed, slip: a full fast estimation follows"
     validation:
       gt_eq<>: [0.0]
+  confirm_margin:
+    type: double
+    default_value: 0.03
+    description: "fraction of the stored mu_s the confirmation stays below besides its sigmas: the fast method's bias beyond its sigma (+1.1 to +2.3 % on ESCHER's box, 2026-12-25), so that an unchanged surface is confirmed; a surface more slippery by more than this is re-estimated"
+    validation:
+      bounds<>: [0.0, 0.5]
   confirm_ramp_rate:
     type: double
     default_value: 40.0

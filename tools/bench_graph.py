@@ -126,19 +126,11 @@ def reach_scene(scene: str) -> None:
     with GraphClient("bench_graph_client") as client:
         if not client.spin_until(lambda: client.motion_state is not None, 120):
             raise GraphError("no /motion_manager/state within 120 s")
-        client.request_behavior("stand")
-        client.wait_sim(1.5)
         if scene == "multi_contact":
-            client.request_behavior("stand_manipulate")
+            client.load_hand_on_box(15.0)
+        else:
+            client.request_behavior("stand")
             client.wait_sim(1.5)
-            client.hand_to_box()
-            client.wait_sim(1.0)
-            res = client.set_contact("right_hand", True, 15.0)
-            if not res.success:
-                raise GraphError(f"set_contact right: {res.message}")
-            if not client.wait_behavior("multi_contact", 60):
-                raise GraphError("the motion manager did not enter multi_contact")
-            client.wait_sim(2.5)
 
 
 def window(probe: Probe, pids: dict, seconds: float, profile_dir: Path | None = None,

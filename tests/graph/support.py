@@ -40,7 +40,7 @@ DOMAINS: dict[str, int] = {
     "state_estimation": 72,
     "support_region": 73,
     "walking": 74, "teleop": 75, "walk_in_demo": 76,
-    "fast_estimation": 86, "fast_estimation_offline": 87,
+    "fast_estimation": 86, "fast_estimation_offline": 87, "surface_memory": 88,
 }
 assert len(set(DOMAINS.values())) == len(DOMAINS), "two test subjects share a DDS domain"
 

@@ -34,14 +34,7 @@ def in_contact():
     with Graph(nodes, log_dir=LOGS / "estimate_cancel", env=ros_env(d)) as graph, \
             GraphClient("test_cancel", domain_id=d) as client:
         assert client.spin_until(lambda: client.motion_state is not None, 180), graph.dead()
-        for behavior in ("stand", "stand_manipulate"):
-            client.request_behavior(behavior)
-            client.wait_sim(1.5)
-        client.hand_to_box()
-        client.wait_sim(1.0)
-        assert client.set_contact(HAND, True, 15.0).success
-        assert client.wait_behavior("multi_contact", 60)
-        client.wait_sim(2.5)
+        client.load_hand_on_box(15.0, hand=HAND)
         setpoints: list[HandWrenchSetpoint] = []
         client.node.create_subscription(HandWrenchSetpoint, topics.ESTIMATOR_HAND_WRENCH, setpoints.append, 1000)
         yield graph, client, setpoints

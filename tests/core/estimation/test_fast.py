@@ -176,3 +176,32 @@ def test_position_mode_break_from_the_palm_leaving_its_place():
         hits += abs(r.mu_s - mu_s) <= 2 * r.mu_s_sigma
         assert r.reason == "slip" and r.mu_k == pytest.approx(mu_k, rel=0.02)
     assert max(abs(e) for e in errors) < 0.01 and hits >= 18, errors
+
+
+def _yield_then_slide(est: FastEstimation, t_leave: float, mu_s: float, f_n: float) -> float:
+    """Drive `est` with a noise-free ramp whose palm yields 6 um against the push from t_leave
+    (s), then slides with it through its start place at 1 m/s^2 (ESCHER's palm in a recorded run);
+    the true F_T stops rising at t_leave, at mu_s f_n. Returns the true break time (s)."""
+    t = 0.0
+    while not est.done:
+        t = round(t + 0.001, 9)
+        f_t = min(est.setpoint, mu_s * f_n)
+        dt = t - t_leave
+        position = 0.0 if dt <= 0 else (-6e-6 * math.sin(math.pi * dt / 0.02) if dt < 0.02
+                                       else 0.5 * 1.0 * (dt - 0.02) ** 2)
+        est.update(t, f_t, f_n, slip_position=position)
+    return t_leave
+
+
+def test_position_mode_a_palm_passing_back_through_its_place_is_not_still_again():
+    """A palm that leaves its place against the push and passes back through it as it slides is
+    not still there (restick_samples in a row are needed): the break is where it first left, so
+    F_T at the break is mu_s F_N (within the ramp's 1 ms resolution), not the ramp's line 20 ms later."""
+    mu_s, f_n, rate = 0.47, 15.0, 10.0
+    est = FastEstimation(f_n, rate=rate, noise_time=0.5, tared=True)
+    t_leave = 0.5 + mu_s * f_n / rate                  # the ramp reaches mu_s F_N here
+    _yield_then_slide(est, t_leave, mu_s, f_n)
+    assert est.result.reason == "slip"
+    assert est.result.mu_s == pytest.approx(mu_s, rel=0.003)
+    with pytest.raises(ValueError, match="restick_samples must be an integer >= 1"):
+        FastEstimation(f_n, rate=rate, restick_samples=0)

@@ -220,7 +220,7 @@ def test_fast_request_calibrates_then_ramps_at_its_rate():
 
 def test_a_known_surface_is_confirmed_within_a_second():
     """A fast request with a stored surface (escher_core.friction.surfaces) ramps at
-    confirm_ramp_rate to (mu_s - confirm_sigmas sigma) F_N,d, holds it; the palm never moves
+    confirm_ramp_rate to ((1 - confirm_margin) mu_s - confirm_sigmas sigma) F_N,d, holds it; the palm never moves
     (a robot standing still), so the surface is confirmed: the result is the stored value, OK,
     within 1 s of robot time (calibration included)."""
     from escher_core.friction.surfaces import Surface
@@ -239,7 +239,7 @@ def test_a_known_surface_is_confirmed_within_a_second():
     assert life.outcome().ok and "confirmed" in life.outcome().message
     assert result.confirmed and result.mu_s == 0.45 and result.mu_s_sigma == 0.004 and result.mu_k == 0.33
     assert result.duration <= 1.0
-    assert highest == pytest.approx((0.45 - CONFIG.confirm_sigmas * 0.004) * 15.0, abs=0.05)
+    assert highest == pytest.approx(((1 - CONFIG.confirm_margin) * 0.45 - CONFIG.confirm_sigmas * 0.004) * 15.0, abs=0.05)
     assert {"calibrating", "confirming", "ramp_down", "done"} <= phases
 
 

@@ -183,6 +183,26 @@ class GraphClient(Session):
         for start, goal in zip(HAND_TO_BOX_PATH, HAND_TO_BOX_PATH[1:]):
             self.move_posture(POSTURES[start], POSTURES[goal], segment_time)
 
+    def load_hand_on_box(self, normal_force: float, say=None, hand: str = names.hand("right")) -> None:
+        """The box scene's approach (thesis 5.4): Stand -> Stand Manipulate, the palm onto the box
+        top (`hand_to_box`), Multi-Contact with `hand` loaded to `normal_force` (N), settled.
+        `say(text)`, if given, is told each stage; GraphError if the motion manager refuses one."""
+        say = say or (lambda _text: None)
+        for behavior in ("stand", "stand_manipulate"):
+            self.request_behavior(behavior)
+            say(f"behavior -> {behavior}")
+            self.wait_sim(1.5)
+        say("right palm to the box top (joint teleop)")
+        self.hand_to_box()
+        self.wait_sim(1.0)
+        res = self.set_contact(hand, True, normal_force)
+        if not res.success:
+            raise GraphError(f"set_contact {hand}: {res.message}")
+        if not self.wait_behavior("multi_contact", 60):
+            raise GraphError("the motion manager did not enter multi_contact")
+        say(f"multi-contact: loading {hand} to {normal_force} N")
+        self.wait_sim(2.5)
+
     def publish_posture(self, target: dict[str, float]) -> None:
         msg = JointState(name=list(target), position=[float(v) for v in target.values()])
         self.posture_pub.publish(msg)

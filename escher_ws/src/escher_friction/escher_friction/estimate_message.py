@@ -1,6 +1,8 @@
 """The FrictionEstimate message of a run's output (progress and result), filled once here."""
 from __future__ import annotations
 
+import math
+
 from escher_interfaces.msg import FrictionEstimate
 
 from escher_core.friction.cog_acceleration import MEASURED_IMU_WEIGHT
@@ -29,4 +31,10 @@ def fill_estimate(msg: FrictionEstimate, run: EstimationRun, out: RunOutput, tic
     msg.conservative_sigmas, msg.calibration_time = r.conservative_sigmas, r.calibration_time
     msg.fast_force_cutoff_hz = r.fast_force_cutoff_hz
     msg.mu_s_sigma, msg.mu_k_estimate, msg.mu_k_sigma = uncertainty(out.result)
+    stored = run.stored
+    msg.stored_mu_s, msg.stored_mu_s_sigma, msg.stored_mu_k, msg.stored_mu_k_sigma = (
+        (math.nan,) * 4 if stored is None else
+        (float(stored.mu_s), float(stored.mu_s_sigma), float(stored.mu_k), float(stored.mu_k_sigma)))
+    msg.confirm_sigmas, msg.confirm_margin, msg.confirm_ramp_rate = r.confirm_sigmas, r.confirm_margin, r.confirm_ramp_rate
+    msg.confirm_calibration_time, msg.confirm_hold_time = r.confirm_calibration_time, r.confirm_hold_time
     return msg

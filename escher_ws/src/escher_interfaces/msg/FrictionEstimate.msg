@@ -62,3 +62,14 @@ float64 mu_k_estimate          # kinetic coefficient from the sliding phase (nan
 float64 mu_k_sigma             # its standard error
 float64 fast_force_cutoff_hz   # Hz, the fast method's F/T low-pass (0: the observer's force_cutoff_hz)
 float64 calibration_time       # s at F_T,d = 0 before the method starts (0 in older bags: the steps' 1 s)
+# a confirmation of a remembered surface (surface memory), so that a recorded one re-estimates alike
+# (stored_mu_s nan: the run confirms nothing; 0 in bags recorded before these fields)
+float64 stored_mu_s            # the surface memory's mu_s the run confirms
+float64 stored_mu_s_sigma
+float64 stored_mu_k
+float64 stored_mu_k_sigma
+float64 confirm_sigmas         # the confirmation ramps to ((1 - confirm_margin) stored_mu_s - confirm_sigmas x stored_mu_s_sigma) F_N,d
+float64 confirm_margin         # fraction of stored_mu_s
+float64 confirm_ramp_rate      # N/s
+float64 confirm_calibration_time   # s
+float64 confirm_hold_time      # s

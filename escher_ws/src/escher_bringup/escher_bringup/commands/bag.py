@@ -43,6 +43,8 @@ def register(subparsers) -> None:
     est = sub.add_parser("estimate",
                          help="re-run the friction estimator core on the recorded sensor topics")
     est.add_argument("path", help="rosbag2 directory or .mcap file")
+    est.add_argument("--run", type=int, default=1, metavar="N",
+                     help="the N-th estimation run of the recording (default 1: the first)")
     est.add_argument("--json", action="store_true", help="print the result as JSON")
     est.set_defaults(func=_guarded(run_estimate))
 
@@ -176,7 +178,7 @@ def run_estimate(args: argparse.Namespace) -> int:
     with BagReader(args.path, recover=True) as reader:
         truncation = reader.truncation
         try:
-            result = estimate_from_bag(reader.messages_present)
+            result = estimate_from_bag(reader.messages_present, run=args.run)
         except ValueError as err:  # OfflineError: the bag lacks what the estimate needs
             cut = f" [{truncation.describe()}]" if truncation else ""
             print(f"escher bag estimate: error: bag {reader.path}: {err}{cut}", file=sys.stderr)

@@ -93,21 +93,8 @@ def run(args: argparse.Namespace) -> int:
                 raise GraphError(f"{graph.dead()} exited: see build/logs/")
             if args.walk_in > 0:
                 walk = walk_in(client, graph, args.walk_in)
-            for behavior in ("stand", "stand_manipulate"):
-                client.request_behavior(behavior)
-                say(f"behavior -> {behavior}")
-                client.wait_sim(1.5)
-            say("right palm to the box top (joint teleop)")
-            client.hand_to_box()
-            client.wait_sim(1.0)
             hand, friction = BOX_HAND, f"friction.{BOX_HAND}"
-            res = client.set_contact(hand, True, args.normal_force)
-            if not res.success:
-                raise GraphError(f"set_contact {hand}: {res.message}")
-            if not client.wait_behavior("multi_contact", 60):
-                raise GraphError("the motion manager did not enter multi_contact")
-            say(f"multi-contact: loading {hand} to {args.normal_force} N")
-            client.wait_sim(2.5)
+            client.load_hand_on_box(args.normal_force, say, hand)
             mu_before = client.get_parameter(topics.MOMENTUM_CONTROLLER, friction)
             published_before = client.support_area()
             say(f"estimating (controller {friction} = {mu_before})")

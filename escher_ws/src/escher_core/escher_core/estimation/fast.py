@@ -98,7 +98,7 @@ class FastEstimation(EstimationOutcome):
                  timeout: float | None = None, confirm_mu: float | None = None,
                  confirm_hold: float = 0.3, tared: bool = False, lag: float = 0.0,
                  slip_distance: float = 5e-5, stick_distance: float = 1e-6,
-                 fit_settle: float = 0.1) -> None:
+                 fit_settle: float = 0.1, restick_samples: int = 5) -> None:
         self.normal_force = _number("normal_force", normal_force, positive=True)
         self.rate = _number("rate", rate, positive=True)
         self.t0 = _number("t0", t0)
@@ -125,6 +125,11 @@ class FastEstimation(EstimationOutcome):
         if self.stick_distance >= self.slip_distance:
             raise ValueError(f"stick_distance ({stick_distance}) must be smaller than slip_distance ({slip_distance})")
         self.fit_settle = _number("fit_settle", fit_settle, nonneg=True)
+        if isinstance(restick_samples, bool) or not isinstance(restick_samples, int) or restick_samples < 1:
+            raise ValueError(f"restick_samples must be an integer >= 1, got {restick_samples!r}")
+        self.restick_samples = restick_samples
+        self._returning: list[tuple[float, float, float]] = []   # in-band samples after an excursion
+        self._away = False                                    # the palm is out of the stick band
         self._ramp: list[tuple[float, float, float]] = []     # (t, F_T, F_N) of the ramp (position mode)
         self._position_ref: float | None = None               # m, the contact's position at the ramp start
         self._t_still = math.nan                              # s, newest sample within stick_distance
@@ -280,13 +285,29 @@ class FastEstimation(EstimationOutcome):
             self._position_ref = position
         moved = abs(position - self._position_ref)
         if moved <= self.stick_distance:
-            self._t_still = t
-            self._ramp.append((t, f_t, f_n))
-        elif moved > self.slip_distance:
-            self._measurements.append(Measurement(t, self.setpoint, f_t, f_n))
-            self._set_break_from_ramp(t)
-            return
+            self._still_sample(t, f_t, f_n)
+        else:
+            self._away, self._returning = True, []
+            if moved > self.slip_distance:
+                self._measurements.append(Measurement(t, self.setpoint, f_t, f_n))
+                self._set_break_from_ramp(t)
+                return
         self._check_limits(t, f_t, f_n)
+
+    def _still_sample(self, t: float, f_t: float, f_n: float) -> None:
+        """A sample within stick_distance. After an excursion out of the band the palm counts as
+        still again only after restick_samples such samples in a row: a palm moving back through
+        its place on its way to slipping (ESCHER's palm first yields a few micrometres against the
+        push, then slides with it) is not a still sample, so the break stays where it first left."""
+        if self._away:
+            self._returning.append((t, f_t, f_n))
+            if len(self._returning) < self.restick_samples:
+                return
+            samples, self._returning, self._away = self._returning, [], False
+        else:
+            samples = [(t, f_t, f_n)]
+        self._ramp.extend(samples)
+        self._t_still = samples[-1][0]
 
     def _set_break_from_ramp(self, t_detect: float) -> None:
         s = np.array(self._ramp) if self._ramp else np.zeros((0, 3))

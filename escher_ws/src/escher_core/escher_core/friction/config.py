@@ -39,6 +39,7 @@ class EstimatorConfig(FromParameters):
     fast_force_cutoff_hz: float
     surface_memory: str
     confirm_sigmas: float
+    confirm_margin: float
     confirm_ramp_rate: float
     confirm_calibration_time: float
     confirm_hold_time: float
@@ -82,6 +83,7 @@ class EstimatorConfig(FromParameters):
         """The fast method's calibration time and F/T low-pass (EstimationRequest fields)."""
         return {"calibration_time": self.fast_calibration_time,
                 "fast_force_cutoff_hz": self.fast_force_cutoff_hz, "confirm_sigmas": self.confirm_sigmas,
+                "confirm_margin": self.confirm_margin,
                 "confirm_ramp_rate": self.confirm_ramp_rate,
                 "confirm_calibration_time": self.confirm_calibration_time,
                 "confirm_hold_time": self.confirm_hold_time}

@@ -58,7 +58,8 @@ class EstimationRequest:
     conservative_sigmas: float = 0.0    # the controller gets mu_s - n mu_s_sigma (n >= 0)
     surface_id: str = ""                # the surface's name in the surface memory ("": none)
     fast_force_cutoff_hz: float = 0.0   # Hz, the fast method's F/T low-pass (0: the observer's own)
-    confirm_sigmas: float = 2.0         # a known surface's confirmation ramps to (mu_s - n sigma) F_N
+    confirm_sigmas: float = 2.0         # a known surface's confirmation ramps to ((1 - margin) mu_s - n sigma) F_N
+    confirm_margin: float = 0.03        # fraction of the stored mu_s (the method's bias beyond its sigma)
     confirm_ramp_rate: float = 40.0     # N/s, the confirmation's ramp
     confirm_calibration_time: float = 0.2   # s, the confirmation's calibration
     confirm_hold_time: float = 0.3      # s the confirmation holds its ceiling
@@ -137,7 +138,7 @@ class RunOutput:
 class EstimationRun:
     """Algorithm 1 or the fast method + eq. 5.3 for one request; `t0` is the sim time of the first
     tick (s). `stored` (a fast request's surface from the surface memory, escher_core.friction.
-    surfaces) makes the run a confirmation: the fast method ramps quickly to (mu_s - confirm_sigmas
+    surfaces) makes the run a confirmation: the fast method ramps quickly to ((1 - confirm_margin) mu_s - confirm_sigmas
     sigma) F_N,d of the stored value and holds it; no slip: the result is the stored surface,
     confirmed; slip: after the ramp down a full fast estimation follows in the same run."""
 
@@ -187,7 +188,8 @@ class EstimationRun:
         r = self.request
         confirm = {}
         if self.confirming:
-            confirm = {"confirm_mu": max(1e-6, self.stored.mu_s - r.confirm_sigmas * self.stored.mu_s_sigma),
+            ceiling = (1.0 - r.confirm_margin) * self.stored.mu_s - r.confirm_sigmas * self.stored.mu_s_sigma
+            confirm = {"confirm_mu": max(1e-6, ceiling),
                        "confirm_hold": r.confirm_hold_time}
         return FastEstimation(r.normal_force, r.confirm_ramp_rate if self.confirming else r.ramp_rate, t0=t0,
                               noise_time=max(self.calibration_time, 1e-3), max_tangential_force=r.max_tangential_force,
@@ -208,6 +210,13 @@ class EstimationRun:
         self.t_calibrated = tick.t + self.calibration_time
         self.observer.start_calibration(self.setpoint(0.0))
         self.result, self.t_end = None, None
+
+    @property
+    def final(self) -> bool:
+        """The run's result is its last: set, and not a failed confirmation's (after which the
+        full fast estimation follows in the same run)."""
+        r = self.result
+        return r is not None and not (self.confirming and not r.confirmed and r.reason != CANCELLED)
 
     def cancel(self) -> None:
         """End Algorithm 1 on the next tick (reason "cancelled"): F_T,d then ramps from its value
@@ -300,7 +309,8 @@ def result_summary(result: FrictionResult, t0: float) -> dict:
     d = asdict(result)
     d.pop("measurements", None)
     d["t_max"] = result.t_max - t0 if math.isfinite(result.t_max) else math.nan
-    d["success"] = bool(result.slip_detected and math.isfinite(result.mu_s))
+    held = bool(getattr(result, "confirmed", False))     # a confirmation of a remembered surface
+    d["success"] = bool((result.slip_detected or held) and math.isfinite(result.mu_s))
     if "mu_k" in d:        # the fast method's: the service's and the message's name
         d["mu_k_estimate"] = d.pop("mu_k")
     return d
