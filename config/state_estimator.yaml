@@ -77,7 +77,14 @@ state_estimator:
   foot_rotation_walk:
     type: double
     default_value: 1.0e-3
-    description: "rad/sqrt(s), random walk of a stance sole's orientation"
+    description: "rad/sqrt(s), random walk of a stance sole's tilt (roll and pitch: the sole pressed flat on the ground)"
+    read_only: true
+    validation:
+      gt_eq<>: [0.0]
+  single_support_yaw_walk:
+    type: double
+    default_value: 5.0e-2
+    description: "rad/sqrt(s), random walk of the yaw (about the ground normal) of a sole that carries the robot alone: one flat sole's torsional friction is the first constraint to yield (in single support the swing leg's yaw torque turned the simulated stance sole by up to 1.5 deg in 0.25 s, issue 15) and the gyro then carries the heading; on both feet the pair resists yaw and foot_rotation_walk holds"
     read_only: true
     validation:
       gt_eq<>: [0.0]

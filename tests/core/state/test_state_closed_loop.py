@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from escher_core.sim.hardware.evaluation import hand_force, push, stand
+from escher_core.sim.hardware.evaluation import hand_force, push, stand, walk
 
 pytestmark = pytest.mark.slow
 
@@ -37,3 +37,15 @@ def test_tracks_15_N_on_the_box_within_1_N_on_the_estimated_state():
     assert 14.0 < r.normal_min and r.normal_max < 16.0, \
         f"true F_N {r.normal_min:.2f}..{r.normal_max:.2f} N, want 15 +- 1"
     assert r.fallbacks == 0
+
+
+def test_walking_2_m_on_the_estimated_state_ends_within_2_percent():
+    """Issue 15's walking figures offline: the controller walks 2 m on the estimate (realistic
+    sensors, model error). Before single_support_yaw_walk the heading lagged the stance sole's
+    torsional slip: 0.9 deg at the end of this walk (1.3 cm), 0.5-1.3 deg over seeds 7-9."""
+    r = walk("realistic", seed=7)
+    assert r.finished and not r.fell and r.fallbacks == 0
+    assert r.distance > 1.9
+    assert r.position_error_final <= 0.02 * r.distance, f"final position error {r.position_error_final:.4f} m"
+    assert abs(math.degrees(r.yaw_error_final)) < 0.4, f"final heading error {math.degrees(r.yaw_error_final):.3f} deg"
+    assert r.velocity_rms <= 0.05, f"velocity error rms {r.velocity_rms:.4f} m/s"

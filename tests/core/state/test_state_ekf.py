@@ -16,7 +16,7 @@ SIG_A, SIG_G = 9.8e-4 / math.sqrt(DT), 8.7e-5 / math.sqrt(DT)     # per-sample I
 SIG_KP, SIG_KR = 1e-3, 2e-3                                         # kinematics noise
 Q_CORE = np.r_[np.zeros(3), np.full(3, 9.8e-4 ** 2), np.full(3, 8.7e-5 ** 2),
                np.full(3, 4e-5 ** 2), np.full(3, 4e-6 ** 2)]
-Q_FOOT = np.array([1e-6, 1e-6])
+Q_FOOT = np.full(6, 1e-6)
 YAW = 0.2
 
 

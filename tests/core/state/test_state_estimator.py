@@ -135,3 +135,72 @@ def test_the_estimator_reads_no_simulator_state():
         text = (Path(pkg.__file__).parent / f"{name}.py").read_text()
         for forbidden in ("ground_truth", "sim.world", "EscherWorld", "pybullet", "world.state"):
             assert forbidden not in text, f"escher_core/state/{name}.py mentions {forbidden}"
+
+
+def _yaw_slip_run(config=None, slip=math.radians(1.5), duration=0.25):
+    """The robot standing rigidly (joints at zero) on its left sole alone, the sole yawing by `slip`
+    rad about its own vertical axis over `duration` s (a smooth ramp) as the simulated stance sole
+    did in single support (issue 15). The IMU reads the true motion, noise-free; the leg kinematics
+    see no change (the sole turns with the robot). Returns (true heading, estimated heading, true
+    pelvis position, estimated pelvis position) at the end (rad, m)."""
+    from escher_core.gravity import GRAVITY
+    from escher_core.rotations import quat_to_matrix, rot_z, yaw_of
+
+    est = BaseStateEstimator(config)
+    dt, t = 1e-3, 1e-3
+    _sample(est, t)
+    R0, p0, c = est.ekf.R.copy(), est.ekf.p.copy(), est.ekf.d["left_foot"].copy()
+    S = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])      # [e_z]x
+    t_lift, t_slip = 0.2, 0.3
+    for _ in range(int(round((t_slip + duration + 0.2) / dt))):
+        t += dt
+        u = min(max((t - t_slip) / duration, 0.0), 1.0)
+        psi = slip * (3 * u ** 2 - 2 * u ** 3)                      # smoothstep ramp
+        dpsi = slip * 6 * (u - u ** 2) / duration if 0.0 < u < 1.0 else 0.0
+        ddpsi = slip * (6 - 12 * u) / duration ** 2 if 0.0 < u < 1.0 else 0.0
+        Rz = rot_z(psi)
+        R = Rz @ R0
+        r = Rz @ (p0 - c)                                   # IMU about the sole's vertical axis
+        a = (ddpsi * S + dpsi ** 2 * S @ S) @ r
+        f, w = R.T @ (a - GRAVITY), R.T @ np.array([0.0, 0.0, dpsi])
+        right = 400.0 if t < t_lift else 0.0                # the right foot lifts: single support
+        e = est.step(t, f, w, np.zeros(est.kin.nj), {"left": 400.0 + (400.0 - right), "right": right})
+    assert e.contacts == ("left_foot",)
+    R_base = R @ est.kin.imu_rotation.T
+    p_base = c + r - R_base @ est.kin.imu_position
+    return yaw_of(R_base), yaw_of(quat_to_matrix(e.orientation)), p_base, e.position
+
+
+def test_a_stance_sole_yawing_in_single_support_turns_the_heading_with_the_gyro():
+    """Issue 15's walking drift: in single support the simulated stance sole yawed by up to 1.5 deg
+    in 0.25 s (torsional slip); with the sole held to foot_rotation_walk about every axis the filter
+    split that turn between the sole and the gyro and the heading lagged about half of it, 0.5-1.3
+    deg after a 2 m walk, 1-2 cm of position. A sole carrying the robot alone may yaw
+    (single_support_yaw_walk): the heading follows the gyro."""
+    true_yaw, yaw, p_true, p = _yaw_slip_run()
+    assert abs(math.degrees(true_yaw)) == pytest.approx(1.5, abs=1e-6)
+    assert abs(math.degrees(yaw - true_yaw)) < 0.1, f"heading {math.degrees(yaw):.3f} deg, true {math.degrees(true_yaw):.3f}"
+    assert np.linalg.norm(p - p_true) < 2e-3
+    # the sole held as on both feet: the heading lags the turn (what the walk showed)
+    stiff = EstimatorConfig.load(single_support_yaw_walk=EstimatorConfig.load().foot_rotation_walk)
+    true_yaw, yaw, _, _ = _yaw_slip_run(stiff)
+    assert abs(math.degrees(yaw - true_yaw)) > 0.3
+
+
+def test_on_both_feet_the_soles_hold_the_heading_against_a_gyro_bias():
+    """Both soles loaded: a yaw-rate gyro bias (1e-3 rad/s, inside its prior) is not taken for a
+    turn of the robot (the pair of soles resists yaw; foot_rotation_walk about every axis)."""
+    from escher_core.gravity import GRAVITY
+    from escher_core.rotations import quat_to_matrix, yaw_of
+
+    est = BaseStateEstimator()
+    t = 1e-3
+    _sample(est, t)
+    R = est.ekf.R.copy()                                    # the true IMU orientation (at rest)
+    f, w = R.T @ -GRAVITY, est.kin.imu_rotation.T @ np.array([0.0, 0.0, 1e-3])   # at rest + the bias
+    for _ in range(10000):
+        t += 1e-3
+        e = est.step(t, f, w, np.zeros(est.kin.nj), {"left": 400.0, "right": 400.0})
+    assert e.contacts == ("left_foot", "right_foot")
+    # 10 s of the bias integrated: 0.57 deg
+    assert abs(math.degrees(yaw_of(quat_to_matrix(e.orientation)))) < 0.1

@@ -32,6 +32,7 @@ class EstimatorConfig(FromParameters):
     # feet (flat soles): how far a stance foot may move, as a random walk
     foot_position_walk: float
     foot_rotation_walk: float
+    single_support_yaw_walk: float
     # leg kinematics measurement noise (sole pose in the IMU frame), std per axis
     kinematic_position_std: float
     kinematic_rotation_std: float

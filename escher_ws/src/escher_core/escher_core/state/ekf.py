@@ -61,7 +61,8 @@ class FlatFootEkf:
     def predict(self, specific_force, rate, dt: float, q_core: np.ndarray, q_foot: np.ndarray) -> None:
         """Propagate by dt s with the IMU sample (m/s^2, rad/s, IMU frame). q_core (15,): variance
         rates of the core errors' noises per axis [0, n_a, n_g, n_ba, n_bg] (per s); q_foot (6,):
-        a stance foot's [position, rotation] variance rates."""
+        a stance foot's variance rates per world axis [position x y z, rotation x y z] (m^2/s,
+        rad^2/s; on level ground world z is the sole's normal, the axis a flat sole yaws about)."""
         f = np.asarray(specific_force, float) - self.ba
         w = np.asarray(rate, float) - self.bg
         R = self.R
@@ -84,8 +85,8 @@ class FlatFootEkf:
         self.P[np.diag_indices(CORE)] += np.asarray(q_core, float) * dt
         for foot, (ip, ir) in self._idx.items():
             if self.stance[foot]:
-                self.P[ip, ip] += I3 * q_foot[0] * dt
-                self.P[ir, ir] += I3 * q_foot[1] * dt
+                self.P[ip, ip] += np.diag(q_foot[0:3]) * dt
+                self.P[ir, ir] += np.diag(q_foot[3:6]) * dt
         self.P = 0.5 * (self.P + self.P.T)
 
     # ------------------------------------------------------------------ contact changes

@@ -89,7 +89,11 @@ class BaseStateEstimator:
         self._q_core = np.r_[np.zeros(3), np.full(3, c.accel_noise_density ** 2),
                              np.full(3, c.gyro_noise_density ** 2), np.full(3, c.accel_bias_walk ** 2),
                              np.full(3, c.gyro_bias_walk ** 2)]
-        self._q_foot = np.array([c.foot_position_walk ** 2, c.foot_rotation_walk ** 2])
+        # a stance sole's random walk per world axis [position; rotation]: on both feet as
+        # foot_rotation_walk about every axis, alone (single support) its yaw as single_support_yaw_walk
+        self._q_foot = np.r_[np.full(3, c.foot_position_walk ** 2), np.full(3, c.foot_rotation_walk ** 2)]
+        self._q_foot_alone = self._q_foot.copy()
+        self._q_foot_alone[5] = c.single_support_yaw_walk ** 2
         self.started = False
         self._t: float | None = None
         self._dt = 1e-3          # s, the last sample period (the gyro noise in the twist covariance)
@@ -162,7 +166,8 @@ class BaseStateEstimator:
             return self.estimate(w)
         ekf = self.ekf
         self._dt = t - self._t
-        ekf.predict(f, w, self._dt, self._q_core, self._q_foot)
+        alone = sum(ekf.stance.values()) == 1
+        ekf.predict(f, w, self._dt, self._q_core, self._q_foot_alone if alone else self._q_foot)
         self._t = t
         for foot, on in contact.items():
             if on and not ekf.stance[foot]:

@@ -3,6 +3,7 @@
     r = stand("realistic", seed=7, duration=60.0)   # StandResult: estimator errors, CoM drift
     p = push("realistic", seed=7)                   # 40 N for 0.1 s on the pelvis
     h = hand_force("realistic", seed=7)             # 15 N on the box top (right palm)
+    w = walk("realistic", seed=7)                   # 2 m forward: the base estimate's error
 
 Each run builds the world with the profile's model error and sensors (hardware_world), lets the
 estimator start in the joint hold, hands over to the MomentumController fed by RobotView, and
@@ -44,6 +45,19 @@ class PushResult:
     final: float                 # m, excursion 3 s after the push
     last_half_second_max: float  # m
     pelvis_height: float         # m, at the end
+    fallbacks: int
+
+
+@dataclass(frozen=True)
+class WalkResult:
+    distance: float              # m, true pelvis travel
+    finished: bool
+    fell: bool
+    position_error_start: float  # m, |e| of the pelvis position estimate as the walk starts
+    position_error_final: float  # m, |e| at the end (standing again)
+    yaw_error_final: float       # rad, heading error at the end
+    yaw_error_max: float         # rad, max |heading error| during the walk
+    velocity_rms: float          # m/s, rms of |v_est - v_true| (pelvis frame) during the walk
     fallbacks: int
 
 
@@ -131,3 +145,27 @@ def hand_force(profile="realistic", seed: int | None = None, normal: float = 15.
     loop.run(1.5, on_tick=lambda k, r: fn.append(world.ground_truth().palms["right"].force[2])
              if k >= 1000 else None)
     return HandResult(float(min(fn)), float(max(fn)), float(np.mean(fn)), loop.fallbacks)
+
+
+def walk(profile="realistic", seed: int | None = None, stand_first: float = 0.3) -> WalkResult:
+    """Walk to GOALS["forward"] (2 m) after `stand_first` s of standing, the controller and its
+    walker on the estimated state; the footsteps are planned from the true stance (the planning
+    is not what this measures). The base estimate's error against the truth, every tick."""
+    from escher_core.locomotion.acceptance import GOALS
+    from escher_core.locomotion.closed_loop import WalkingLoop
+
+    loop, view = _loop("standing", profile, seed)
+    loop.run(stand_first)
+    world, wl = loop.world, WalkingLoop(loop)
+    e0 = float(np.linalg.norm(base_errors(world, view.sample())[0]))
+    yaw, vel = [], []
+
+    def before_tick(k, cmd):
+        _, _, dy, dv = base_errors(world, view.sample())
+        yaw.append(dy), vel.append(dv)
+    log = wl.walk(wl.plan_to(GOALS["forward"]), before_tick=before_tick)
+    dp, _, dy, _ = base_errors(world, view.sample())
+    r = log.report()
+    return WalkResult(r.distance_m, r.finished, r.fell, e0, float(np.linalg.norm(dp)), dy,
+                      float(np.max(np.abs(yaw))), float(np.sqrt((np.array(vel) ** 2).sum(axis=1).mean())),
+                      loop.fallbacks)
