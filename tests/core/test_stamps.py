@@ -57,3 +57,38 @@ def test_skip_through_and_bad_roles():
     assert g.partial == {}                            # the refused item changed nothing
     with pytest.raises(ValueError, match="at least one role"):
         StampGroups(())
+
+
+def test_hold_topic_fills_a_lost_message_from_its_previous_once_a_newer_one_arrives():
+    g = StampGroups(("joints", "odom"), horizon_ns=5 * MS, hold="topic")
+    assert [s for s, _ in g.add("odom", 1 * MS, "o1") + g.add("joints", 1 * MS, "j1")] == [1 * MS]
+    g.add("odom", 2 * MS, "o2")                       # joints 2 ms is lost
+    assert g.add("odom", 3 * MS, "o3") == []          # another topic ahead proves nothing
+    done = g.add("joints", 3 * MS, "j3")              # a newer joint state: 2 ms gets j1
+    assert done == [(2 * MS, {"odom": "o2", "joints": "j1"}), (3 * MS, {"odom": "o3", "joints": "j3"})]
+    assert g.held == {"joints": 1, "odom": 0} and g.dropped == 0
+    assert g.held_since["joints"] is None             # it arrives again
+
+
+def test_hold_sample_fills_a_silent_topic_once_the_others_are_newer():
+    g = StampGroups(("joints", "imu", "ft"), horizon_ns=20 * MS, hold="sample")
+    for role in ("joints", "imu", "ft"):
+        g.add(role, 1 * MS, f"{role}1")
+    g.add("joints", 2 * MS, "j2")
+    g.add("imu", 2 * MS, "i2")                        # ft silent from 2 ms on
+    g.add("joints", 3 * MS, "j3")
+    done = g.add("imu", 3 * MS, "i3")                 # every topic of 2 ms has a newer one
+    assert done == [(2 * MS, {"joints": "j2", "imu": "i2", "ft": "ft1"})]
+    assert g.held["ft"] == 1 and g.held_since["ft"] == 2 * MS
+    g.add("joints", 4 * MS, "j4")
+    assert g.add("imu", 4 * MS, "i4")[0][1]["ft"] == "ft1"     # still the last one received
+    assert g.held_since["ft"] == 2 * MS
+    g.add("ft", 5 * MS, "ft5")
+    g.add("joints", 5 * MS, "j5")
+    assert g.add("imu", 5 * MS, "i5") == [(5 * MS, {"ft": "ft5", "joints": "j5", "imu": "i5"})]
+    assert g.held_since["ft"] is None
+
+
+def test_an_unknown_hold_is_refused():
+    with pytest.raises(ValueError, match="accepted: None, 'topic', 'sample'"):
+        StampGroups(("a",), hold="always")

@@ -100,3 +100,17 @@ def test_hand_on_box_right_palm_rests_on_the_box_top():
         assert 0.85 < gt.com[2] < 1.15 and abs(com_xy[1]) < 0.1
     finally:
         w.close()
+
+
+def test_removing_the_box_takes_the_hand_contact_away():
+    w = EscherWorld("box")
+    try:
+        w.reset("hand_on_box")
+        hold(w, 0.5, HAND_ON_BOX)
+        assert w.ground_truth().palms["right"].in_contact
+        w.remove_box()
+        hold(w, 0.05, HAND_ON_BOX)
+        right = w.ground_truth().palms["right"]
+        assert not right.in_contact and abs(right.force[2]) < 1e-6
+    finally:
+        w.close()

@@ -12,6 +12,16 @@ for older incomplete ones, which are given up (counted in `dropped`) only once a
 `horizon_ns` newer has arrived. An item at or before the newest group handed out (or given up) is
 ignored: time only moves forward, unless it went back by more than RESTART_NS (a sim reset, a
 replay started over): then the groups start afresh from it.
+
+Holding (issue 18, a lost or silent sensor message; `hold`):
+  "topic"   a group left incomplete by a lost message is filled from that topic's previous message
+            once a newer message of the same topic arrives (the controller: joint states and base
+            estimate come from different nodes, so another topic being ahead proves nothing)
+  "sample"  also once every topic the group has got has a newer message (the state estimator, whose
+            inputs all come from the comms manager in tick order: in lockstep the next tick is the
+            only newer data that will come, so a silent topic would otherwise stall the graph)
+`held[role]` counts the groups a role was filled in; `held_since[role]` is the stamp (ns) of the
+first group of the current run of held groups of that role (None while it arrives).
 """
 from __future__ import annotations
 
@@ -20,14 +30,24 @@ from collections.abc import Iterable
 RESTART_NS = 1_000_000_000   # ns: an item this much older than the last group handed out restarts the groups
 
 
+HOLDS = (None, "topic", "sample")
+
+
 class StampGroups:
-    def __init__(self, roles: Iterable[str], horizon_ns: int = 0):
+    def __init__(self, roles: Iterable[str], horizon_ns: int = 0, hold: str | None = None):
         self.roles = frozenset(roles)
         if not self.roles:
             raise ValueError("StampGroups needs at least one role")
         if horizon_ns < 0:
             raise ValueError(f"horizon_ns must be >= 0, got {horizon_ns}")
         self.horizon_ns = int(horizon_ns)
+        if hold not in HOLDS:
+            raise ValueError(f"hold {hold!r} is not accepted; accepted: None, 'topic', 'sample'")
+        self.hold = hold
+        self.previous: dict[str, tuple[int, object]] = {}    # role -> (stamp ns, its newest item)
+        self.newest: dict[str, int] = {}                      # role -> newest stamp ns seen
+        self.held = {r: 0 for r in self.roles}
+        self.held_since: dict[str, int | None] = {r: None for r in self.roles}
         self.partial: dict[int, dict[str, object]] = {}
         self.dropped = 0
         self.last_stamp = -1
@@ -39,9 +59,19 @@ class StampGroups:
             raise ValueError(f"unknown role {role!r}; accepted: {', '.join(sorted(self.roles))}")
         if stamp_ns <= self.last_stamp - RESTART_NS:
             self.partial, self.last_stamp = {}, -1
+            self.previous, self.newest = {}, {}
         if stamp_ns <= self.last_stamp:
             return []
+        if self.hold is not None:
+            self._fill(role, int(stamp_ns))
         self.partial.setdefault(int(stamp_ns), {})[role] = item
+        if self.hold is not None:
+            self.previous[role] = (int(stamp_ns), item)
+            self.newest[role] = max(self.newest.get(role, -1), int(stamp_ns))
+            if self.held_since[role] is not None and not self._missing_before(role, stamp_ns):
+                self.held_since[role] = None
+            if self.hold == "sample":
+                self._fill_overtaken()
         done = []
         newest = max(self.partial)
         while self.partial:
@@ -56,6 +86,32 @@ class StampGroups:
             del self.partial[oldest]
             self.last_stamp = oldest
         return done
+
+    def _missing_before(self, role: str, stamp_ns: int) -> bool:
+        return any(s < stamp_ns and role not in parts for s, parts in self.partial.items())
+
+    def _fill_group(self, stamp: int, parts: dict, role: str) -> None:
+        held = self.previous.get(role)
+        if held is None or held[0] >= stamp or role in parts:
+            return
+        parts[role] = held[1]
+        self.held[role] += 1
+        if self.held_since[role] is None:
+            self.held_since[role] = stamp
+
+    def _fill(self, role: str, stamp_ns: int) -> None:
+        """"topic": `role`'s item at `stamp_ns` is newer than the groups lacking it: they get its previous one."""
+        for stamp in sorted(s for s in self.partial if s < stamp_ns):
+            self._fill_group(stamp, self.partial[stamp], role)
+
+    def _fill_overtaken(self) -> None:
+        """"sample": a group every one of whose roles has a newer item gets its missing roles' previous ones."""
+        for stamp in sorted(self.partial):
+            parts = self.partial[stamp]
+            if len(parts) == len(self.roles) or not all(self.newest.get(r, -1) > stamp for r in parts):
+                continue
+            for role in self.roles - parts.keys():
+                self._fill_group(stamp, parts, role)
 
     def skip_through(self, stamp_ns: int) -> None:
         """Ignore every item stamped at or before `stamp_ns`: the next group is the first one

@@ -42,6 +42,7 @@ TF_STATIC = "tf_static"
 EFFORT_COMMANDS = f"{COMMS_MANAGER}/effort_commands"
 APPLY_WRENCH = f"{COMMS_MANAGER}/apply_wrench"
 SET_JOINT_HOLD = f"{COMMS_MANAGER}/set_joint_hold"
+INJECT_FAULT = f"{COMMS_MANAGER}/inject_fault"      # service: a sensor fault or the box moved/removed
 
 # ground truth: tests, plots and a command's own report only; no node may subscribe
 GROUND_TRUTH = "ground_truth"

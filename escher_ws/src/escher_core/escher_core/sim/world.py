@@ -229,6 +229,17 @@ class EscherWorld(PhysicsClient):
         self.disturbances.push(link, force, torque, duration)
 
     # ------------------------------------------------------------------ sensors
+    def move_box(self, offset) -> None:
+        """Move the box by `offset` (m, world x y z) at once (a fault: the surface moved under the hand)."""
+        if self.box is None:
+            raise ValueError(f"scenario '{self.scenario.name}' has no box to move")
+        pos, orn = p.getBasePositionAndOrientation(self.box, physicsClientId=self.client)
+        p.resetBasePositionAndOrientation(self.box, np.add(pos, offset).tolist(), orn, physicsClientId=self.client)
+
+    def remove_box(self) -> None:
+        """Take the box out of the world (moved 100 m below the ground: a static body touches nothing there)."""
+        self.move_box((0.0, 0.0, -100.0))
+
     def ankle_wrench(self, side: str, noisy: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """(force N, torque N*m) of the {l,r}_ankle_ft sensor: the wrench the foot exerts on the
         leg, sensor frame, about its origin (sensors.py). side: "left" or "right"."""
