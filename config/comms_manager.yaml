@@ -55,6 +55,13 @@ comms_manager:
     read_only: true
     validation:
       gt<>: [0.0]
+  fault_patience:
+    type: double
+    default_value: 0.2
+    description: "s of wall time the lockstep waits for the command answering a tick whose sensor messages (or the next tick's) an injected fault dropped: the answer may never come, and the last applied command then drives the step (issue 18)"
+    read_only: true
+    validation:
+      gt<>: [0.0]
   joint_hold:
     type: bool
     default_value: false

@@ -112,6 +112,18 @@ friction_estimator:
     description: "N/s, the fast method's ramp of F_T,d for a request with ramp_rate = 0 (escher_core/estimation/fast.py): 15 N x 0.9 is reached 1.7 s after the calibration"
     validation:
       gt<>: [0.0]
+  contact_loss_fraction:
+    type: double
+    default_value: 0.5
+    description: "a running estimate aborts (CONTACT_LOST) once the hand's normal force it observes stays below this fraction of F_N,d for contact_loss_time (issue 18: the surface moved or removed under the hand while the slip safeguard is suspended)"
+    validation:
+      bounds<>: [0.0, 1.0]
+  contact_loss_time:
+    type: double
+    default_value: 0.05
+    description: "s of sim time the observed normal force must stay below contact_loss_fraction x F_N,d before the estimate aborts"
+    validation:
+      gt<>: [0.0]
   fast_calibration_time:
     type: double
     default_value: 0.5

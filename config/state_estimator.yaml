@@ -23,6 +23,13 @@ state_estimator:
     default_value: 0.0
     description: "m, height of the level ground the soles stand on at the start"
     read_only: true
+  stale_after:
+    type: double
+    default_value: 0.05
+    description: "s of sim time a sensor topic may be filled from its previous message (lost or silent, issue 18) before the estimator warns that it is stale, naming it"
+    read_only: true
+    validation:
+      gt<>: [0.0]
   # IMU noise model (continuous-time; per sample: density / sqrt(dt), walk * sqrt(dt))
   accel_noise_density:
     type: double

@@ -92,3 +92,13 @@ def test_hold_sample_fills_a_silent_topic_once_the_others_are_newer():
 def test_an_unknown_hold_is_refused():
     with pytest.raises(ValueError, match="accepted: None, 'topic', 'sample'"):
         StampGroups(("a",), hold="always")
+
+
+def test_hold_topic_fills_a_group_started_after_its_missing_topic_moved_on():
+    g = StampGroups(("joints", "odom"), horizon_ns=5 * MS, hold="topic")
+    g.add("joints", 1 * MS, "j1")
+    g.add("odom", 1 * MS, "o1")
+    g.add("joints", 3 * MS, "j3")                     # joints 2 ms lost; its odometry comes later
+    done = g.add("odom", 2 * MS, "o2")
+    assert done == [(2 * MS, {"odom": "o2", "joints": "j1"})]
+    assert g.add("odom", 3 * MS, "o3") == [(3 * MS, {"joints": "j3", "odom": "o3"})]

@@ -41,6 +41,7 @@ DOMAINS: dict[str, int] = {
     "support_region": 73,
     "walking": 74, "teleop": 75, "walk_in_demo": 76,
     "fast_estimation": 86, "fast_estimation_offline": 87,
+    "faults": 88,
 }
 assert len(set(DOMAINS.values())) == len(DOMAINS), "two test subjects share a DDS domain"
 

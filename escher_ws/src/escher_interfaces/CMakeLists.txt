@@ -24,6 +24,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "srv/ApplyWrench.srv"
   "srv/WalkTo.srv"
   "srv/Footsteps.srv"
+  "srv/InjectFault.srv"
   DEPENDENCIES std_msgs geometry_msgs
 )
 

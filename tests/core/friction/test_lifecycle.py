@@ -255,3 +255,42 @@ def test_conservative_cone_and_uncertainty_of_a_result():
     from escher_core.estimation.algorithm1 import FrictionResult
     steps = FrictionResult(0.4667, 7.0, 15.0, 14.0, 18.5, True, "slip", ())
     assert conservative_mu(steps, 2.0) == 0.4667 and all(math.isnan(x) for x in uncertainty(steps))
+
+
+def loaded(t0: float, n: int, less: float):
+    """still() with the feet carrying `less` N more along the right palm's normal (world; the
+    ankle F/T frames are the world's at the neutral posture): the hand carries that much less."""
+    MODEL.update_kinematics(MODEL.neutral_q(), np.zeros(MODEL.nv))
+    normal = MODEL.frame_placement(names.CONTACT_FRAMES["right_hand"])[1][:, 2]
+    for tick in still(t0, n):
+        tick.ft.update({f: (np.array([0.0, 0.0, 370.0]) + 0.5 * less * normal, np.zeros(3)) for f in names.FEET})
+        yield tick
+
+
+def test_the_hand_force_falling_under_the_contact_loss_floor_aborts_with_contact_lost():
+    life = lifecycle()
+    assert life.accept(request(), CONFIG.observer(), math.nan).ok
+    for tick in still(1.0, 1300):                 # calibration (1 s, tared to F_N,d), one averaging window
+        life.on_tick(tick)
+    assert life.phase == Phase.RUNNING
+    ended = None
+    for tick in loaded(2.3, 400, 15.0):           # the feet take the hand's 15 N: the box has gone
+        out = life.on_tick(tick)
+        if out is not None and out.ended:
+            ended = tick.t
+            break
+    assert ended is not None and life.phase == Phase.ABORTED
+    assert life.outcome().code == RunCode.CONTACT_LOST and "normal force" in life.outcome().message
+    # the 0.25 s mean crosses half of F_N,d after about half its window, then contact_loss_time
+    assert 0.1 < ended - 2.3 < 0.25 + CONFIG.contact_loss_time
+
+
+def test_a_hand_force_above_the_floor_keeps_the_run_going():
+    life = lifecycle()
+    assert life.accept(request(), CONFIG.observer(), math.nan).ok
+    for tick in still(1.0, 1300):
+        life.on_tick(tick)
+    for tick in loaded(2.3, 400, 6.0):            # 6 N less on the hand: 9 N > 7.5 N
+        out = life.on_tick(tick)
+        assert out is None or not out.ended
+    assert life.phase == Phase.RUNNING

@@ -135,3 +135,18 @@ def test_the_estimator_reads_no_simulator_state():
         text = (Path(pkg.__file__).parent / f"{name}.py").read_text()
         for forbidden in ("ground_truth", "sim.world", "EscherWorld", "pybullet", "world.state"):
             assert forbidden not in text, f"escher_core/state/{name}.py mentions {forbidden}"
+
+
+def test_the_still_imu_sample_predicts_no_motion():
+    """What stands in for a stale IMU (issue 18): 2 s of it on a standing robot move nothing,
+    where the same 2 s of one frozen swaying reading (0.3 m/s^2 sideways) would."""
+    moved = {}
+    for name in ("still", "frozen"):
+        est = BaseStateEstimator()
+        start = _sample(est, 0.001).position
+        for k in range(2000):
+            f, w = est.still_imu() if name == "still" else ([0.3, 0.0, 9.81], [0.0, 0.0, 0.0])
+            e = est.step(0.002 + k * 0.001, f, w, np.zeros(est.kin.nj), {"left": 400.0, "right": 400.0})
+        moved[name] = (np.linalg.norm(e.position - start), np.linalg.norm(e.linear_velocity))
+    assert moved["still"][0] < 1e-6 and moved["still"][1] < 1e-6
+    assert moved["frozen"][0] > 10 * moved["still"][0] + 1e-5

@@ -14,7 +14,8 @@ from importlib import metadata
 from escher_bringup.commands import output
 
 # sub-command modules, imported lazily so that `escher three-link` does not load rclpy
-COMMANDS = ("three_link", "launch", "estimate", "demo", "walk", "bag", "view", "support_region", "surfaces")
+COMMANDS = ("three_link", "launch", "estimate", "demo", "walk", "bag", "view", "support_region", "surfaces",
+            "faults")
 
 
 def build_parser() -> argparse.ArgumentParser:

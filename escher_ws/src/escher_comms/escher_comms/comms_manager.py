@@ -25,7 +25,11 @@ left_ankle_ft/wrench, right_ankle_ft/wrench, pelvis_imu/imu; for tests and plots
 ground_truth/pelvis/odom (the true floating base; the estimate, pelvis/odom, is the state
 estimator's), ground_truth/{left,right}_hand/{wrench,slip_velocity,sliding,pose}, ground_truth/com.
 Subscribed: ~/effort_commands (sensor_msgs/JointState: name + effort).
-Services: ~/apply_wrench (escher_interfaces/ApplyWrench), ~/set_joint_hold (std_srvs/SetBool).
+Services: ~/apply_wrench (escher_interfaces/ApplyWrench), ~/set_joint_hold (std_srvs/SetBool),
+~/inject_fault (escher_interfaces/InjectFault, issue 18): a sensor topic silent, frozen, spiked or
+losing a seeded random fraction of its messages for a time of sim time (escher_core/faults: the
+filter acts on what is published, never on the physics), or the box moved / removed under the hand
+(the one fault that acts on the PyBullet world).
 Parameters: config/comms_manager.yaml.
 
 Speed (the lockstep loop is serial with the controller): the wait for a command blocks on an rcl
@@ -41,7 +45,7 @@ import time
 
 import numpy as np
 import rclpy
-from escher_interfaces.srv import ApplyWrench
+from escher_interfaces.srv import ApplyWrench, InjectFault
 from geometry_msgs.msg import PointStamped, PoseStamped, Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.executors import SingleThreadedExecutor
@@ -55,6 +59,7 @@ from std_srvs.srv import SetBool
 from builtin_interfaces.msg import Time
 
 from escher_core import messages, topics
+from escher_core.faults import SensorFaults, check_fault
 from escher_core.model import names
 from escher_core.rotations import matrix_to_quat
 from escher_core.sim.hardware import hardware_world
@@ -124,6 +129,9 @@ class CommsManager(Node):
         self.last_command_wall = 0.0
         self.last_efforts: np.ndarray | None = None
         self.rejected = 0
+        self.faults = SensorFaults()
+        self.faulted_ticks: set[int] = set()   # stamps (ns) at which a fault dropped a sensor message
+        self.applied: np.ndarray | None = None  # the efforts of the last step a command drove
 
         self.pub_clock = self.create_publisher(Clock, topics.CLOCK, SENSOR_QOS)
         self.pub_joints = self.create_publisher(JointState, topics.JOINT_STATES, SENSOR_QOS)
@@ -150,6 +158,7 @@ class CommsManager(Node):
         self.tick = 0
         self.create_service(ApplyWrench, topics.private(NODE, topics.APPLY_WRENCH), self.on_apply_wrench)
         self.create_service(SetBool, topics.private(NODE, topics.SET_JOINT_HOLD), self.on_set_joint_hold)
+        self.create_service(InjectFault, topics.private(NODE, topics.INJECT_FAULT), self.on_inject_fault)
         # the executor is spun only when a request (ours or a parameter service's) is waiting, and
         # once per second of sim time for the rest (QoS event callbacks)
         self.service_waiter = ReadyWaiter(self, services=self.services)
@@ -214,6 +223,27 @@ class CommsManager(Node):
         response.success, response.code, response.message = code == PushCode.OK, int(code), message
         return response
 
+    def on_inject_fault(self, request, response):
+        """InjectFault: from the next tick on (sim time); a refusal says which field and what is accepted."""
+        start = self.world.time + 1.0 / self.params["control_rate"]
+        try:
+            fault = check_fault(request.kind, request.target, start, request.duration, request.magnitude,
+                                request.fraction, request.seed)
+            if fault.kind == "box_moved":
+                self.world.move_box((fault.magnitude, 0.0, 0.0))
+            elif fault.kind == "box_removed":
+                self.world.remove_box()
+            else:
+                self.faults.add(fault)
+        except ValueError as err:
+            response.success, response.message = False, str(err)
+            return response
+        response.success, response.start = True, start
+        response.message = (f"{fault.kind} on {fault.target} from t = {start:.3f} s"
+                            + (f" for {fault.duration} s" if fault.duration else ""))
+        self.get_logger().warn(f"fault injected: {response.message}")
+        return response
+
     # --- sensors ---------------------------------------------------------------------------
     def make_messages(self) -> None:
         """The published messages, built once (frame ids, joint names); each tick refills them."""
@@ -238,29 +268,46 @@ class CommsManager(Node):
             publish_if_heard(self.pub_clock, self.msg_clock)
         r = self.hardware.read()     # what the hardware reports of this tick (the profile's sensors)
 
+        now = self.world.time
+        faulted = self.faults.apply     # every message (a frozen fault repeats the last one before it)
+        dropped = sum(self.faults.dropped.values())
         for foot in names.FEET:
+            wrench = faulted(topics.ANKLE_FT[foot], now, np.concatenate(r.ft[names.SIDE_OF[foot]]))
+            if wrench is None:
+                continue
             msg = self.msg_ft[foot]
             msg.header.stamp = t
-            fill_wrench(msg.wrench, *r.ft[names.SIDE_OF[foot]])
+            fill_wrench(msg.wrench, wrench[:3], wrench[3:])
             publish_if_heard(self.pub_ft[foot], msg)
 
         reading = r.imu
-        imu = self.msg_imu
-        imu.header.stamp = t
-        fill_vector(imu.linear_acceleration, reading.specific_force)
-        fill_vector(imu.angular_velocity, reading.angular_velocity)
-        fill_quaternion(imu.orientation, reading.orientation)
-        imu.orientation_covariance = self.imu_covariance.orientation(self.hardware.imu_aligned_for)
-        publish_if_heard(self.pub_imu, imu)
+        values = faulted(topics.IMU, now, np.concatenate([reading.specific_force, reading.angular_velocity,
+                                                          reading.orientation]))
+        if values is not None:
+            imu = self.msg_imu
+            imu.header.stamp = t
+            fill_vector(imu.linear_acceleration, values[0:3])
+            fill_vector(imu.angular_velocity, values[3:6])
+            fill_quaternion(imu.orientation, values[6:10])
+            imu.orientation_covariance = self.imu_covariance.orientation(self.hardware.imu_aligned_for)
+            publish_if_heard(self.pub_imu, imu)
 
         # joint states after the sensors a controller may use: a controller answers a tick once it
         # has them
-        js = self.msg_joints
-        js.header.stamp = t
-        js.position = float_array(r.joint_position)
-        js.velocity = float_array(r.joint_velocity)
-        js.effort = float_array(r.joint_effort)
-        publish_if_heard(self.pub_joints, js)
+        n = len(self.joint_names)
+        values = faulted(topics.JOINT_STATES, now, np.concatenate([r.joint_position, r.joint_velocity,
+                                                                   r.joint_effort]))
+        if values is not None:
+            js = self.msg_joints
+            js.header.stamp = t
+            js.position = float_array(values[:n])
+            js.velocity = float_array(values[n:2 * n])
+            js.effort = float_array(values[2 * n:])
+            publish_if_heard(self.pub_joints, js)
+
+        if sum(self.faults.dropped.values()) > dropped:
+            self.faulted_ticks = {k for k in self.faulted_ticks if k > int(round(now * 1e9)) - 10_000_000}
+            self.faulted_ticks.add(int(round(now * 1e9)))
 
         # ground truth (tests and plots only) after: built while the controller computes
         if self.tick % self.ground_truth_every == 0:
@@ -299,14 +346,17 @@ class CommsManager(Node):
         publish_if_heard(self.pub_gt_com, com)
 
     # --- the loop --------------------------------------------------------------------------
-    def wait_for_command(self, stamp_ns: int) -> np.ndarray | None:
+    def wait_for_command(self, stamp_ns: int, patience: float | None = None) -> np.ndarray | None:
         """Block until the command answering `stamp_ns` arrives; None when the controller is dropped.
 
         A slow controller is never dropped in lockstep: while its publisher is matched the wait
         goes on (a warning every `command_timeout` s of wall time) up to STALL_TIMEOUTS times
-        `command_timeout`; a controller whose publisher has gone is dropped after `command_timeout`."""
+        `command_timeout`; a controller whose publisher has gone is dropped after `command_timeout`.
+        With `patience` (s of wall time: a fault dropped a sensor message of that tick or the next,
+        so the answer may never come) the last applied command drives the step after that long."""
         timeout = float(self.params["command_timeout"])
         warned = 0
+        waited_from = time.monotonic()
         while rclpy.ok():
             self.poll_commands()
             if stamp_ns in self.pending:
@@ -316,6 +366,8 @@ class CommsManager(Node):
                 return skipped
             if self.forced_hold or not self.controller_active:
                 return None
+            if patience is not None and time.monotonic() - waited_from > patience and self.applied is not None:
+                return self.applied
             silent = time.monotonic() - self.last_command_wall
             gone = self.command_sub.get_publisher_count() == 0
             if silent > (timeout if gone else STALL_TIMEOUTS * timeout):
@@ -371,7 +423,10 @@ class CommsManager(Node):
                     # previous tick's sensors drives this step, so the controller computes tick k
                     # while the physics steps from tick k to k + 1
                     answered = previous_ns if previous_ns is not None else stamp_ns
-                    efforts = self.wait_for_command(answered)
+                    # a fault that dropped a message of this tick or the last may leave it unanswered
+                    faulted = answered in self.faulted_ticks or stamp_ns in self.faulted_ticks
+                    efforts = self.wait_for_command(answered, self.params["fault_patience"] if faulted else None)
+                    self.applied = efforts
                     keep_after = answered
                 elif self.pending:
                     efforts = self.pending[max(self.pending)]

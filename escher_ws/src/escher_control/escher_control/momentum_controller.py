@@ -56,7 +56,7 @@ from escher_core.control import ControllerConfig, MomentumController
 from escher_core.control.handover import Handover
 from escher_core.model import names
 from escher_core.stamps import StampGroups
-from escher_ros.conversions import fill_vector, fill_wrench
+from escher_ros.conversions import fill_vector, fill_wrench, time_from_ns
 from escher_ros.intake import CallbackFirstLock, IntakeThread, TakenByCaller, serialized, taken_by_intake
 from escher_ros.node_main import run_node
 from escher_ros.parameters import NodeParameters
@@ -83,7 +83,9 @@ class MomentumControllerNode(Node):
         self.ctrl = MomentumController(config=ControllerConfig.from_parameters(self.params.values))
         self.names = list(self.ctrl.model.joint_names)
         self.joint_order = messages.JointOrder(self.names)
-        self.ticks = StampGroups(("joints", "odom"), TICK_HORIZON_NS)
+        # a lost joint state or base estimate is filled from its topic's previous one once a newer
+        # one of that topic arrives (issue 18: in lockstep the graph would otherwise wait for it)
+        self.ticks = StampGroups(("joints", "odom"), TICK_HORIZON_NS, hold="topic")
         self.last_t = 0.0
         self.handover = Handover(self.ctrl.config)
 
@@ -150,8 +152,8 @@ class MomentumControllerNode(Node):
         else:
             self.on_hand_wrench(msg)
             return
-        for _, parts in self.ticks.add(role, messages.stamp_nanoseconds(msg), msg):
-            self.on_tick(parts["joints"], parts["odom"])
+        for stamp_ns, parts in self.ticks.add(role, messages.stamp_nanoseconds(msg), msg):
+            self.on_tick(stamp_ns, parts["joints"], parts["odom"])
         if role == "joints" and self.last_t == 0.0:
             self.get_logger().info(f"waiting for {self.odom_sub.topic_name} (the state estimator)",
                                    throttle_duration_sec=2.0)
@@ -217,9 +219,10 @@ class MomentumControllerNode(Node):
             return None
         return q, v
 
-    def on_tick(self, js: JointState, odom: Odometry) -> None:
-        """One tick: the joint state and the base estimate of one stamp."""
-        t = messages.stamp_seconds(js)
+    def on_tick(self, stamp_ns: int, js: JointState, odom: Odometry) -> None:
+        """One tick: the joint state and the base estimate of one stamp (`stamp_ns`; one of them may
+        be its topic's previous message, held for a lost one)."""
+        t = stamp_ns * 1e-9
         self.last_t = t
         state = self._state(js, odom)
         if state is None:
@@ -237,11 +240,11 @@ class MomentumControllerNode(Node):
         if command.result is None:
             return      # the comms manager holds the joints until we first take over
         cmd = JointState()
-        cmd.header.stamp = js.header.stamp
+        cmd.header.stamp = time_from_ns(stamp_ns)
         cmd.name = self.names
         cmd.effort = command.result.tau.tolist()
         self.pub_effort.publish(cmd)
-        self.publish_status(js.header.stamp, command.result)
+        self.publish_status(cmd.header.stamp, command.result)
 
     def publish_status(self, stamp, res) -> None:
         s = ControllerStatus()

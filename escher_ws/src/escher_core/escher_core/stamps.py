@@ -25,12 +25,14 @@ first group of the current run of held groups of that role (None while it arrive
 """
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Iterable
 
 RESTART_NS = 1_000_000_000   # ns: an item this much older than the last group handed out restarts the groups
 
 
 HOLDS = (None, "topic", "sample")
+HISTORY = 64    # items kept per role for holding
 
 
 class StampGroups:
@@ -44,7 +46,9 @@ class StampGroups:
         if hold not in HOLDS:
             raise ValueError(f"hold {hold!r} is not accepted; accepted: None, 'topic', 'sample'")
         self.hold = hold
-        self.previous: dict[str, tuple[int, object]] = {}    # role -> (stamp ns, its newest item)
+        # role -> its last HISTORY items (stamp ns, item), oldest first: a group is filled from the
+        # newest one stamped before it (a newer one may have come before the group was started)
+        self.history: dict[str, deque] = {r: deque(maxlen=HISTORY) for r in self.roles}
         self.newest: dict[str, int] = {}                      # role -> newest stamp ns seen
         self.held = {r: 0 for r in self.roles}
         self.held_since: dict[str, int | None] = {r: None for r in self.roles}
@@ -59,19 +63,19 @@ class StampGroups:
             raise ValueError(f"unknown role {role!r}; accepted: {', '.join(sorted(self.roles))}")
         if stamp_ns <= self.last_stamp - RESTART_NS:
             self.partial, self.last_stamp = {}, -1
-            self.previous, self.newest = {}, {}
+            self.newest = {}
+            for items in self.history.values():
+                items.clear()
         if stamp_ns <= self.last_stamp:
             return []
-        if self.hold is not None:
-            self._fill(role, int(stamp_ns))
         self.partial.setdefault(int(stamp_ns), {})[role] = item
         if self.hold is not None:
-            self.previous[role] = (int(stamp_ns), item)
+            self.history[role].append((int(stamp_ns), item))
             self.newest[role] = max(self.newest.get(role, -1), int(stamp_ns))
-            if self.held_since[role] is not None and not self._missing_before(role, stamp_ns):
+            self._fill()
+            if self.held_since[role] is not None and self.held_since[role] < stamp_ns and not any(
+                    role not in parts for parts in self.partial.values()):
                 self.held_since[role] = None
-            if self.hold == "sample":
-                self._fill_overtaken()
         done = []
         newest = max(self.partial)
         while self.partial:
@@ -87,31 +91,32 @@ class StampGroups:
             self.last_stamp = oldest
         return done
 
-    def _missing_before(self, role: str, stamp_ns: int) -> bool:
-        return any(s < stamp_ns and role not in parts for s, parts in self.partial.items())
+    def _before(self, role: str, stamp: int):
+        """The newest item of `role` stamped before `stamp`, or None."""
+        for s, item in reversed(self.history[role]):
+            if s < stamp:
+                return item
+        return None
 
-    def _fill_group(self, stamp: int, parts: dict, role: str) -> None:
-        held = self.previous.get(role)
-        if held is None or held[0] >= stamp or role in parts:
-            return
-        parts[role] = held[1]
-        self.held[role] += 1
-        if self.held_since[role] is None:
-            self.held_since[role] = stamp
-
-    def _fill(self, role: str, stamp_ns: int) -> None:
-        """"topic": `role`'s item at `stamp_ns` is newer than the groups lacking it: they get its previous one."""
-        for stamp in sorted(s for s in self.partial if s < stamp_ns):
-            self._fill_group(stamp, self.partial[stamp], role)
-
-    def _fill_overtaken(self) -> None:
-        """"sample": a group every one of whose roles has a newer item gets its missing roles' previous ones."""
+    def _fill(self) -> None:
+        """Fill each group's missing roles that are held: "topic", a role with a newer item;
+        "sample", every role once each role the group has got has a newer item."""
         for stamp in sorted(self.partial):
             parts = self.partial[stamp]
-            if len(parts) == len(self.roles) or not all(self.newest.get(r, -1) > stamp for r in parts):
+            missing = self.roles - parts.keys()
+            if not missing:
                 continue
-            for role in self.roles - parts.keys():
-                self._fill_group(stamp, parts, role)
+            overtaken = self.hold == "sample" and all(self.newest.get(r, -1) > stamp for r in parts)
+            for role in missing:
+                if not (overtaken or self.newest.get(role, -1) > stamp):
+                    continue
+                held = self._before(role, stamp)
+                if held is None:
+                    continue
+                parts[role] = held
+                self.held[role] += 1
+                if self.held_since[role] is None:
+                    self.held_since[role] = stamp
 
     def skip_through(self, stamp_ns: int) -> None:
         """Ignore every item stamped at or before `stamp_ns`: the next group is the first one

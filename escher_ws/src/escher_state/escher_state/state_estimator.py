@@ -67,7 +67,13 @@ class StateEstimatorNode(Node):
         subs = [self.create_subscription(msg_type, topic, taken_by_intake, SENSOR_QOS, callback_group=direct)
                 for topic, (_, msg_type) in INPUTS.items()]
         self.roles = {sub.topic_name: INPUTS[topic][0] for sub, topic in zip(subs, INPUTS)}
-        self.samples = StampGroups(self.roles.values(), HORIZON_NS)
+        # a lost or silent sensor message is filled from its topic's previous one once every topic
+        # the sample has got is newer (issue 18: in lockstep nothing newer comes while it waits)
+        self.samples = StampGroups(self.roles.values(), HORIZON_NS, hold="sample")
+        self.stale_after_ns = int(p["stale_after"] * 1e9)
+        self.topic_of = {role: topic for topic, role in self.roles.items()}
+        self.imu_values: tuple | None = None       # the previous sample's IMU numbers
+        self.imu_same_since: int | None = None     # ns: the IMU has repeated them since (frozen or held)
         self.pub_odom = self.create_publisher(Odometry, topics.ODOMETRY, ODOM_QOS)
         self.msg = Odometry(header=Header(frame_id=names.WORLD_FRAME), child_frame_id=names.BASE_FRAME)
         self.create_subscription(ContactSet, topics.CONTACT_SET, serialized(self.lock, self.on_contact_set), LATCHED)
@@ -89,11 +95,18 @@ class StateEstimatorNode(Node):
             self.on_sample(stamp_ns, parts)
 
     def on_sample(self, stamp_ns: int, parts: dict) -> None:
-        """One estimate from the messages of one stamp; a malformed sample is skipped with a warning."""
+        """One estimate from the messages of one stamp; a malformed sample is skipped with a warning;
+        a topic held (its previous message standing in) for more than stale_after is named."""
+        for role, since in self.samples.held_since.items():
+            if since is not None and stamp_ns - since > self.stale_after_ns:
+                self.get_logger().warn(f"{self.topic_of[role]} stale for {(stamp_ns - since) * 1e-9:.3f} s: its last "
+                                       "message stands in", throttle_duration_sec=0.5)
         was_started = self.estimator.started
         try:
             q, _, _ = self.joint_order.arrays(parts["joints"])
             f, w, _ = messages.imu(parts["imu"])
+            if self.imu_stale(stamp_ns, f, w) and was_started:
+                f, w = self.estimator.still_imu()
             normal = {foot: parts[foot].wrench.force.z for foot in names.FEET}
             estimate = self.estimator.step(stamp_ns * 1e-9, f, w, q, normal, self.contact_set)
         except ValueError as err:
@@ -106,6 +119,24 @@ class StateEstimatorNode(Node):
         if not was_started:
             self.get_logger().info(f"base estimate started at t = {stamp_ns * 1e-9:.3f} s")
         self.publish(stamp_ns, estimate)
+
+    def imu_stale(self, stamp_ns: int, f: np.ndarray, w: np.ndarray) -> bool:
+        """True once the IMU has repeated the same numbers for more than stale_after (a frozen sensor
+        or a silent one whose last message stands in: a live IMU's noise never repeats): the filter
+        then takes the sample of a robot at rest (BaseStateEstimator.still_imu) and says so."""
+        values = (*f, *w)
+        if values != self.imu_values:
+            self.imu_values, self.imu_same_since = values, None
+            return False
+        if self.imu_same_since is None:
+            self.imu_same_since = stamp_ns
+        stale = stamp_ns - self.imu_same_since > self.stale_after_ns
+        if stale:
+            self.get_logger().warn(f"{self.topic_of['imu']} repeats one reading for "
+                                   f"{(stamp_ns - self.imu_same_since) * 1e-9:.3f} s (frozen or silent): the "
+                                   "estimate assumes the robot at rest, corrected by the leg kinematics",
+                                   throttle_duration_sec=0.5)
+        return stale
 
     def publish(self, stamp_ns: int, e: BaseEstimate) -> None:
         m = self.msg

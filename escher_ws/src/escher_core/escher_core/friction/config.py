@@ -42,6 +42,8 @@ class EstimatorConfig(FromParameters):
     confirm_ramp_rate: float
     confirm_calibration_time: float
     confirm_hold_time: float
+    contact_loss_fraction: float
+    contact_loss_time: float
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -76,6 +78,7 @@ class EstimatorConfig(FromParameters):
             start_time=start_time, fine_step=fine_step, method=method or "steps",
             ramp_rate=ramp_rate if ramp_rate != 0 else self.default_ramp_rate,
             conservative_sigmas=conservative_sigmas, surface_id=surface_id,
+            contact_loss_fraction=self.contact_loss_fraction, contact_loss_time=self.contact_loss_time,
             **(self.fast_settings() if method == "fast" else {}))
 
     def fast_settings(self) -> dict:

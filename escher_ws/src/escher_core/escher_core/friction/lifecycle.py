@@ -100,6 +100,7 @@ class EstimationLifecycle:
         self.abort_code = RunCode.OK    # a pending or final abort
         self.abort_reason = ""
         self.cancel_reason = ""         # a cancel asked for
+        self.low_force_since: float | None = None   # s: the observed F_N below the contact-loss floor since
 
     # --- state ----------------------------------------------------------------------------
     @property
@@ -143,6 +144,7 @@ class EstimationLifecycle:
         self.phase, self.request, self.observer_config = Phase.PENDING, request, observer_config
         self.stored = stored
         self.run, self.last_output, self.ticks = None, None, 0
+        self.low_force_since: float | None = None
         self.abort_code, self.abort_reason, self.cancel_reason = RunCode.OK, "", ""
         return Outcome(RunCode.OK, "accepted")
 
@@ -173,6 +175,22 @@ class EstimationLifecycle:
             self.run.cancel()
         return True
 
+    def _watch_normal_force(self, t: float, f_n: float) -> None:
+        """CONTACT_LOST once the observed normal force (N) has stayed below contact_loss_fraction x
+        F_N,d for contact_loss_time s of sim time: the surface moved or went from under the hand (the
+        slip safeguard is suspended while the run slides the hand; issue 18)."""
+        r = self.request
+        floor = r.contact_loss_fraction * r.normal_force
+        if not (f_n < floor) and math.isfinite(f_n):
+            self.low_force_since = None
+            return
+        if self.low_force_since is None:
+            self.low_force_since = t
+        if t - self.low_force_since + 1e-12 >= r.contact_loss_time:
+            self._abort_later(RunCode.CONTACT_LOST, (
+                f"contact lost: the hand's normal force is {f_n:.2f} N, below {floor:.2f} N "
+                f"({r.contact_loss_fraction:g} x F_N,d) for {t - self.low_force_since:.3f} s"))
+
     def _abort_later(self, code: RunCode, reason: str) -> None:
         if not self.abort_reason:       # the first reason is the one reported
             self.abort_code, self.abort_reason = code, reason
@@ -195,6 +213,9 @@ class EstimationLifecycle:
         out = self.run.step(tick)
         self.last_output = out
         self.ticks += 1
+        # from the calibration's end (the tare) and one averaging window after it (its mean)
+        if tick.t - self.run.t0 >= self.request.calibration_time + self.request.average_window - 1e-9:
+            self._watch_normal_force(tick.t, out.progress.f_n)
         if self.abort_reason:
             self.phase = Phase.ABORTED
             return TickOutcome(out, send_setpoint=False, started=started, ended=True, aborted=True)

@@ -62,6 +62,8 @@ class EstimationRequest:
     confirm_ramp_rate: float = 40.0     # N/s, the confirmation's ramp
     confirm_calibration_time: float = 0.2   # s, the confirmation's calibration
     confirm_hold_time: float = 0.3      # s the confirmation holds its ceiling
+    contact_loss_fraction: float = 0.5  # the run aborts once the observed F_N stays below this x F_N,d ...
+    contact_loss_time: float = 0.05     # ... for this long (s): the surface went from under the hand
 
     def validate(self) -> str:
         """'' when the request is acceptable, else what is wrong and what is accepted."""

@@ -196,6 +196,13 @@ class BaseStateEstimator:
                             Jp @ Pc @ Jp.T, 0.5 * (twist_cov + twist_cov.T),
                             tuple(f for f in FEET if e.stance[f]))
 
+    def still_imu(self) -> tuple[np.ndarray, np.ndarray]:
+        """The IMU sample (m/s^2, rad/s, IMU frame) of a robot at rest under the current estimate:
+        what stands in for a stale IMU (issue 18). predict() then integrates no acceleration
+        (R (f - b_a) + g = 0) and no rate (w - b_g = 0); the leg kinematics keep correcting it."""
+        e = self.ekf
+        return e.R.T @ np.array([0.0, 0.0, G]) + e.ba, e.bg.copy()
+
     @property
     def biases(self) -> tuple[np.ndarray, np.ndarray]:
         """(accelerometer bias m/s^2, gyro bias rad/s), IMU frame, as estimated."""

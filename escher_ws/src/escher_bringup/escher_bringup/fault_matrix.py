@@ -1,0 +1,220 @@
+"""The fault matrix (issue 18): each row injects one fault into a running box-scene graph (the right
+palm loaded on the box, multi_contact) and judges what the robot did on the ground truth
+(/ground_truth/..., which no node reads): pelvis height and tilt, the palm's slide on the box, and
+for a row during an estimate its answer (correct within MU_TOLERANCE, or aborted with a code; never
+a wrong value reported as a success).
+
+`escher faults` (commands/faults.py) and tests/graph/test_faults.py run the same rows on one graph:
+`prepare(client)` once, then `ROWS[name](client)` each, in the order of ROW_ORDER (the box removal
+last: the box is gone after it).
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from escher_interfaces.srv import EstimateFriction, InjectFault
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Odometry
+
+from escher_core import topics
+from escher_core.model import names
+from escher_core.rotations import tilt_angle
+
+HAND = names.hand("right")          # the palm of the box scene's HAND_ON_BOX posture
+NORMAL_FORCE = 15.0                 # N, F_N,d of the contact and of the estimates
+MU_S_TRUE = 0.5                     # the box scene's mu_s (config/scenario_box.yaml)
+# no fall: the pelvis drops at most this much below its height at the row's start, tilts at most this
+MAX_HEIGHT_DROP = 0.05              # m
+MAX_TILT = 10.0                     # deg from vertical
+MAX_SLIDE = 0.02                    # m of the palm on the box (issue 18's acceptance)
+MU_TOLERANCE = 0.05                 # relative: an estimate within 5 % of the true mu_s is correct
+STANDING_FAULTS = {                 # row -> (kind, target, duration s, magnitude, fraction)
+    "loss_10pct_sensors_10s": ("loss", "sensors", 10.0, 0.0, 0.10),
+    "silent_left_ft_2s": ("silent", topics.LEFT_ANKLE_FT, 2.0, 0.0, 0.0),
+    "frozen_imu_2s": ("frozen", topics.IMU, 2.0, 0.0, 0.0),
+}
+SPIKE = ("spike", topics.LEFT_ANKLE_FT, 0.05, 200.0, 0.0)   # 200 N on the left F/T's normal for 50 ms
+WAIT = 1800.0                       # s of wall time a row may take (a loaded 2-core machine runs at 0.05x)
+ROW_ORDER = (*STANDING_FAULTS, "spike_left_ft_during_estimate", "box_removed_during_estimate")
+
+
+class MatrixError(RuntimeError):
+    """The matrix could not run a row (the graph refused or did not answer)."""
+
+
+@dataclass
+class Watch:
+    """Extremes of the ground truth since `reset()`: pelvis height (m) and tilt (deg), palm slide (m)."""
+
+    min_height: float = math.inf
+    max_tilt: float = 0.0
+    slide: float = 0.0
+    start_height: float | None = None
+    palm_start: np.ndarray | None = None
+    height: float | None = None
+    palm: np.ndarray | None = None
+
+    def reset(self) -> None:
+        self.min_height, self.max_tilt, self.slide = math.inf, 0.0, 0.0
+        self.start_height, self.palm_start = self.height, None if self.palm is None else self.palm.copy()
+
+    def on_odom(self, msg: Odometry) -> None:
+        p, o = msg.pose.pose.position, msg.pose.pose.orientation
+        self.height = p.z
+        self.min_height = min(self.min_height, p.z)
+        self.max_tilt = max(self.max_tilt, math.degrees(tilt_angle([o.x, o.y, o.z, o.w])))
+
+    def on_palm(self, msg: PoseStamped) -> None:
+        p = msg.pose.position
+        self.palm = np.array([p.x, p.y, p.z])
+        if self.palm_start is not None:
+            self.slide = max(self.slide, float(np.linalg.norm(self.palm[:2] - self.palm_start[:2])))
+
+    def figures(self) -> dict:
+        drop = (self.start_height - self.min_height) if self.start_height is not None else math.nan
+        return {"min_pelvis_height_m": self.min_height, "pelvis_drop_m": drop, "max_tilt_deg": self.max_tilt,
+                "hand_slide_m": self.slide}
+
+    def upright(self) -> bool:
+        f = self.figures()
+        return f["pelvis_drop_m"] <= MAX_HEIGHT_DROP and f["max_tilt_deg"] <= MAX_TILT
+
+
+@dataclass
+class RowResult:
+    fault: str
+    expected: str
+    observed: str
+    passed: bool
+    figures: dict = field(default_factory=dict)
+
+    def as_dict(self) -> dict:
+        return {"fault": self.fault, "expected": self.expected, "observed": self.observed, "pass": self.passed,
+                **self.figures}
+
+
+class FaultMatrix:
+    """The rows on a GraphClient of a running box-scene graph (its own subscriptions to the truth)."""
+
+    def __init__(self, client, say: Callable[[str], None] = lambda _text: None) -> None:
+        self.client, self.say = client, say
+        self.watch = Watch()
+        client.node.create_subscription(Odometry, topics.GROUND_TRUTH_ODOMETRY, self.watch.on_odom, 100)
+        client.node.create_subscription(PoseStamped, topics.ground_truth_hand(HAND, "pose"), self.watch.on_palm, 100)
+
+    # --------------------------------------------------------------- set-up
+    def prepare(self) -> None:
+        """Stand, the right palm onto the box, loaded to NORMAL_FORCE N (multi_contact), as the demo."""
+        c = self.client
+        if not c.spin_until(lambda: c.motion_state is not None, 180):
+            raise MatrixError(f"no {topics.MOTION_STATE} within 180 s")
+        for behavior in ("stand", "stand_manipulate"):
+            c.request_behavior(behavior)
+            c.wait_sim(1.5)
+        c.hand_to_box()
+        c.wait_sim(1.0)
+        res = c.set_contact(HAND, True, NORMAL_FORCE)
+        if not res.success:
+            raise MatrixError(f"set_contact {HAND}: {res.message}")
+        if not c.wait_behavior("multi_contact", 60):
+            raise MatrixError("the motion manager did not enter multi_contact")
+        c.wait_sim(2.5)
+        if not c.spin_until(lambda: self.watch.height is not None and self.watch.palm is not None, 30):
+            raise MatrixError("no ground truth of the pelvis and the palm within 30 s")
+
+    def inject(self, kind: str, target: str, duration: float, magnitude: float = 0.0, fraction: float = 0.0,
+               seed: int = 18):
+        req = InjectFault.Request(kind=kind, target=target, duration=float(duration), magnitude=float(magnitude),
+                                  fraction=float(fraction), seed=int(seed))
+        res = self.client.call(InjectFault, topics.INJECT_FAULT, req)
+        if not res.success:
+            raise MatrixError(f"inject_fault {kind} {target}: {res.message}")
+        self.say(f"fault: {res.message}")
+        return res
+
+    def fell(self) -> bool:
+        m = self.client.motion_state
+        return m is not None and m.behavior == "fall"
+
+    # --------------------------------------------------------------- rows
+    def standing(self, name: str) -> RowResult:
+        """A sensor fault while the robot leans on the box: no fall, no slide."""
+        kind, target, duration, magnitude, fraction = STANDING_FAULTS[name]
+        self.watch.reset()
+        self.inject(kind, target, duration, magnitude, fraction)
+        self.client.wait_sim(duration + 1.0, timeout=WAIT)
+        f = self.watch.figures()
+        ok = self.watch.upright() and f["hand_slide_m"] <= MAX_SLIDE and not self.fell()
+        return RowResult(f"{kind} {target} {duration:g} s" + (f" ({fraction:.0%})" if kind == "loss" else ""),
+                         f"no fall (drop <= {MAX_HEIGHT_DROP} m, tilt <= {MAX_TILT} deg), slide <= {MAX_SLIDE} m",
+                         describe(f) + (", behavior fall" if self.fell() else ""), ok, f)
+
+    def during_estimate(self, fault: tuple) -> tuple[object, dict]:
+        """Start a fast estimate, inject `fault` (kind, target, duration, magnitude, fraction) once its
+        F_T,d passed 30 % of the true break, wait for the answer; (response, figures)."""
+        c = self.client
+        call = c.node.create_client(EstimateFriction, topics.ESTIMATE)
+        try:
+            if not call.wait_for_service(timeout_sec=30):
+                raise MatrixError(f"service {topics.ESTIMATE} is not available")
+            seen = len(c.progress)
+            self.watch.reset()
+            future = call.call_async(EstimateFriction.Request(hand=HAND, normal_force=NORMAL_FORCE, method="fast",
+                                                              step=0.5, direction="y"))
+            pushing = lambda: any(m.f_t_desired > 0.3 * MU_S_TRUE * NORMAL_FORCE for m in c.progress[seen:])  # noqa: E731
+            if not c.spin_until(lambda: pushing() or future.done(), WAIT):
+                raise MatrixError(f"the estimate did not start pushing within {WAIT} s")
+            if not future.done():
+                self.inject(*fault)
+            if not c.spin_until(future.done, WAIT):
+                raise MatrixError(f"the estimate did not answer within {WAIT} s")
+            c.wait_sim(1.5, timeout=WAIT)
+            return future.result(), self.watch.figures()
+        finally:
+            c.node.destroy_client(call)
+
+    def spike_during_estimate(self) -> RowResult:
+        res, f = self.during_estimate(SPIKE)
+        error = (res.mu_s - MU_S_TRUE) / MU_S_TRUE if math.isfinite(res.mu_s) else math.nan
+        correct = res.success and abs(error) <= MU_TOLERANCE
+        flagged = not res.success and res.code != 0
+        f.update(estimate_success=bool(res.success), estimate_code=int(res.code), mu_s=float(res.mu_s),
+                 mu_s_error=error)
+        # the estimate slides the palm by design (the break, then mu_k): its slide is reported, not judged
+        ok = (correct or flagged) and self.watch.upright() and not self.fell()
+        return RowResult(f"spike {SPIKE[3]:g} N on {SPIKE[1]} for {SPIKE[2]:g} s during an estimate",
+                         f"estimate within {MU_TOLERANCE:.0%} of mu_s {MU_S_TRUE} or aborted with a code; no fall",
+                         f"{outcome(res)}; {describe(f)}", ok, f)
+
+    def box_removed_during_estimate(self) -> RowResult:
+        res, f = self.during_estimate(("box_removed", "box", 0.0))
+        f.update(estimate_success=bool(res.success), estimate_code=int(res.code), mu_s=float(res.mu_s),
+                 contacts=list(self.client.motion_state.contacts) if self.client.motion_state else [])
+        ok = (not res.success and res.code != 0 and self.watch.upright() and not self.fell()
+              and HAND not in f["contacts"])
+        return RowResult("box removed under the hand during an estimate",
+                         f"estimate aborted with a code, {HAND} dropped from the contacts, no fall",
+                         f"{outcome(res)}; contacts {f['contacts']}; {describe(f)}", ok, f)
+
+    def run(self, name: str) -> RowResult:
+        if name in STANDING_FAULTS:
+            return self.standing(name)
+        if name == "spike_left_ft_during_estimate":
+            return self.spike_during_estimate()
+        if name == "box_removed_during_estimate":
+            return self.box_removed_during_estimate()
+        raise ValueError(f"unknown row {name!r}; accepted: {', '.join(ROW_ORDER)}")
+
+
+def describe(f: dict) -> str:
+    return (f"pelvis min {f['min_pelvis_height_m']:.3f} m (drop {f['pelvis_drop_m'] * 1000:.1f} mm), "
+            f"tilt max {f['max_tilt_deg']:.2f} deg, hand slide {f['hand_slide_m'] * 1000:.1f} mm")
+
+
+def outcome(res) -> str:
+    if res.success:
+        return f"estimate mu_s {res.mu_s:.4f} (code {res.code})"
+    return f"aborted code {res.code}: {res.message}"
