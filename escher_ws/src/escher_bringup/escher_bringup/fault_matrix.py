@@ -5,8 +5,8 @@ for a row during an estimate its answer (correct within MU_TOLERANCE, or aborted
 a wrong value reported as a success).
 
 `escher faults` (commands/faults.py) and tests/graph/test_faults.py run the same rows on one graph:
-`prepare(client)` once, then `ROWS[name](client)` each, in the order of ROW_ORDER (the box removal
-last: the box is gone after it).
+`prepare()` once, then `run(name)` for each row in the order of ROW_ORDER (after the box removal
+the box is gone: only a standing row may follow it).
 """
 from __future__ import annotations
 
@@ -38,7 +38,11 @@ STANDING_FAULTS = {                 # row -> (kind, target, duration s, magnitud
 }
 SPIKE = ("spike", topics.LEFT_ANKLE_FT, 0.05, 200.0, 0.0)   # 200 N on the left F/T's normal for 50 ms
 WAIT = 1800.0                       # s of wall time a row may take (a loaded 2-core machine runs at 0.05x)
-ROW_ORDER = (*STANDING_FAULTS, "spike_left_ft_during_estimate", "box_removed_during_estimate")
+# the frozen IMU last: it fells the robot (measured, 2026-12-25: the slip safeguard trips 0.7 s into
+# the freeze although the state estimator takes a robot-at-rest IMU sample; not understood yet), and
+# after the box removal it runs standing on the feet alone
+ROW_ORDER = ("loss_10pct_sensors_10s", "silent_left_ft_2s", "spike_left_ft_during_estimate",
+             "box_removed_during_estimate", "frozen_imu_2s")
 
 
 class MatrixError(RuntimeError):
