@@ -60,9 +60,10 @@ def test_the_box_removed_mid_estimate_aborts_it_with_its_code_and_the_robot_stay
     assert r.figures["pelvis_drop_m"] <= 0.05
 
 
-@pytest.mark.xfail(reason="a frozen IMU fells the robot (measured 2026-12-25 while leaning on the box: the slip "
-                          "safeguard tripped 0.7 s into the freeze, pelvis down 1.57 m, although the state estimator "
-                          "takes a robot-at-rest IMU sample after 50 ms); the cause is not found yet", strict=False)
+@pytest.mark.xfail(reason="a frozen IMU fells the robot (measured 2026-12-25: leaning on the box the slip safeguard "
+                          "tripped 0.7 s into the freeze, pelvis down 1.57 m; on the feet alone after the box removal "
+                          "pelvis down 1.44 m, tilt 131 deg), although the state estimator takes a robot-at-rest IMU "
+                          "sample after 50 ms; the cause is not found yet", strict=False)
 def test_a_frozen_imu_standing_does_not_fell_the_robot(matrix):
     """Last: after the box removal the robot stands on its feet alone."""
     graph, m = matrix

@@ -38,9 +38,9 @@ STANDING_FAULTS = {                 # row -> (kind, target, duration s, magnitud
 }
 SPIKE = ("spike", topics.LEFT_ANKLE_FT, 0.05, 200.0, 0.0)   # 200 N on the left F/T's normal for 50 ms
 WAIT = 1800.0                       # s of wall time a row may take (a loaded 2-core machine runs at 0.05x)
-# the frozen IMU last: it fells the robot (measured, 2026-12-25: the slip safeguard trips 0.7 s into
-# the freeze although the state estimator takes a robot-at-rest IMU sample; not understood yet), and
-# after the box removal it runs standing on the feet alone
+# the frozen IMU last: it fells the robot (measured 2026-12-25, with the box and on the feet alone,
+# although the state estimator takes a robot-at-rest IMU sample after stale_after; not understood
+# yet: this row FAILS), and after the box removal it runs standing on the feet alone
 ROW_ORDER = ("loss_10pct_sensors_10s", "silent_left_ft_2s", "spike_left_ft_during_estimate",
              "box_removed_during_estimate", "frozen_imu_2s")
 
