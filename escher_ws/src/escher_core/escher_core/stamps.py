@@ -12,22 +12,46 @@ for older incomplete ones, which are given up (counted in `dropped`) only once a
 `horizon_ns` newer has arrived. An item at or before the newest group handed out (or given up) is
 ignored: time only moves forward, unless it went back by more than RESTART_NS (a sim reset, a
 replay started over): then the groups start afresh from it.
+
+Holding (issue 18, a lost or silent sensor message; `hold`):
+  "topic"   a group left incomplete by a lost message is filled from that topic's previous message
+            once a newer message of the same topic arrives (the controller: joint states and base
+            estimate come from different nodes, so another topic being ahead proves nothing)
+  "sample"  also once every topic the group has got has a newer message (the state estimator, whose
+            inputs all come from the comms manager in tick order: in lockstep the next tick is the
+            only newer data that will come, so a silent topic would otherwise stall the graph)
+`held[role]` counts the groups a role was filled in; `held_since[role]` is the stamp (ns) of the
+first group of the current run of held groups of that role (None while it arrives).
 """
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Iterable
 
 RESTART_NS = 1_000_000_000   # ns: an item this much older than the last group handed out restarts the groups
 
 
+HOLDS = (None, "topic", "sample")
+HISTORY = 64    # items kept per role for holding
+
+
 class StampGroups:
-    def __init__(self, roles: Iterable[str], horizon_ns: int = 0):
+    def __init__(self, roles: Iterable[str], horizon_ns: int = 0, hold: str | None = None):
         self.roles = frozenset(roles)
         if not self.roles:
             raise ValueError("StampGroups needs at least one role")
         if horizon_ns < 0:
             raise ValueError(f"horizon_ns must be >= 0, got {horizon_ns}")
         self.horizon_ns = int(horizon_ns)
+        if hold not in HOLDS:
+            raise ValueError(f"hold {hold!r} is not accepted; accepted: None, 'topic', 'sample'")
+        self.hold = hold
+        # role -> its last HISTORY items (stamp ns, item), oldest first: a group is filled from the
+        # newest one stamped before it (a newer one may have come before the group was started)
+        self.history: dict[str, deque] = {r: deque(maxlen=HISTORY) for r in self.roles}
+        self.newest: dict[str, int] = {}                      # role -> newest stamp ns seen
+        self.held = {r: 0 for r in self.roles}
+        self.held_since: dict[str, int | None] = {r: None for r in self.roles}
         self.partial: dict[int, dict[str, object]] = {}
         self.dropped = 0
         self.last_stamp = -1
@@ -39,9 +63,19 @@ class StampGroups:
             raise ValueError(f"unknown role {role!r}; accepted: {', '.join(sorted(self.roles))}")
         if stamp_ns <= self.last_stamp - RESTART_NS:
             self.partial, self.last_stamp = {}, -1
+            self.newest = {}
+            for items in self.history.values():
+                items.clear()
         if stamp_ns <= self.last_stamp:
             return []
         self.partial.setdefault(int(stamp_ns), {})[role] = item
+        if self.hold is not None:
+            self.history[role].append((int(stamp_ns), item))
+            self.newest[role] = max(self.newest.get(role, -1), int(stamp_ns))
+            self._fill()
+            if self.held_since[role] is not None and self.held_since[role] < stamp_ns and not any(
+                    role not in parts for parts in self.partial.values()):
+                self.held_since[role] = None
         done = []
         newest = max(self.partial)
         while self.partial:
@@ -56,6 +90,33 @@ class StampGroups:
             del self.partial[oldest]
             self.last_stamp = oldest
         return done
+
+    def _before(self, role: str, stamp: int):
+        """The newest item of `role` stamped before `stamp`, or None."""
+        for s, item in reversed(self.history[role]):
+            if s < stamp:
+                return item
+        return None
+
+    def _fill(self) -> None:
+        """Fill each group's missing roles that are held: "topic", a role with a newer item;
+        "sample", every role once each role the group has got has a newer item."""
+        for stamp in sorted(self.partial):
+            parts = self.partial[stamp]
+            missing = self.roles - parts.keys()
+            if not missing:
+                continue
+            overtaken = self.hold == "sample" and all(self.newest.get(r, -1) > stamp for r in parts)
+            for role in missing:
+                if not (overtaken or self.newest.get(role, -1) > stamp):
+                    continue
+                held = self._before(role, stamp)
+                if held is None:
+                    continue
+                parts[role] = held
+                self.held[role] += 1
+                if self.held_since[role] is None:
+                    self.held_since[role] = stamp
 
     def skip_through(self, stamp_ns: int) -> None:
         """Ignore every item stamped at or before `stamp_ns`: the next group is the first one
