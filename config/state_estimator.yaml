@@ -26,7 +26,7 @@ state_estimator:
   stale_after:
     type: double
     default_value: 0.05
-    description: "s of sim time a sensor topic may be filled from its previous message (lost or silent, issue 18) before the estimator warns that it is stale, naming it"
+    description: "s of sim time a sensor topic may be filled from its previous message (lost or silent, issue 18) before the estimator warns that it is stale, naming it; an IMU that repeats one reading this long (frozen, or silent with its last message standing in) is stale: the filter runs on leg odometry (imu_stale_accel_noise_density, kinematic_velocity_std) until it reads a new value"
     read_only: true
     validation:
       gt<>: [0.0]
@@ -106,6 +106,21 @@ state_estimator:
     type: double
     default_value: 2.0e-3
     description: "rad, std per axis of the sole orientation the encoders give in the IMU frame"
+    read_only: true
+    validation:
+      gt<>: [0.0]
+  # leg odometry while the IMU is stale (issue 18: a frozen IMU's repeated reading says nothing)
+  kinematic_velocity_std:
+    type: double
+    default_value: 1.0e-2
+    description: "m/s, std per axis of the IMU's velocity the leg kinematics give (the stance soles at rest, the joint rates through the forward kinematics), the filter's velocity measurement while the IMU is stale"
+    read_only: true
+    validation:
+      gt<>: [0.0]
+  imu_stale_accel_noise_density:
+    type: double
+    default_value: 2.0
+    description: "m/s^2/sqrt(Hz), the acceleration's noise density while the IMU is stale: the filter then predicts no acceleration (a robot at rest) and the rate from the stance soles, and this lets the leg odometry carry the velocity (2 m/s^2/sqrt(Hz) is 63 m/s^2 per 1 kHz sample: the prediction is hardly trusted)"
     read_only: true
     validation:
       gt<>: [0.0]

@@ -102,3 +102,19 @@ def test_hold_topic_fills_a_group_started_after_its_missing_topic_moved_on():
     done = g.add("odom", 2 * MS, "o2")
     assert done == [(2 * MS, {"odom": "o2", "joints": "j1"})]
     assert g.add("odom", 3 * MS, "o3") == [(3 * MS, {"joints": "j3", "odom": "o3"})]
+
+
+def test_a_topic_that_keeps_arriving_late_is_held_from_its_freshest_message():
+    """A backlog (the sim free-running in joint hold) can put one topic a tick behind the others
+    for good: each of its groups is filled before its own message comes. The late messages are
+    still what holds are filled from; before, they were dropped, and one old reading stood in for
+    57 s of a CI run (the state estimator took it for a frozen IMU)."""
+    g = StampGroups(("joints", "imu"), horizon_ns=20 * MS, hold="sample")
+    g.add("joints", 1 * MS, "j1")
+    assert g.add("imu", 1 * MS, "i1")
+    groups = []
+    for k in range(2, 7):
+        groups += g.add("joints", k * MS, f"j{k}")       # fills the group of k - 1 ms
+        groups += g.add("imu", (k - 1) * MS, f"i{k - 1}")   # a tick late: its group is gone
+    assert [(s // MS, parts["imu"]) for s, parts in groups] == [(2, "i1"), (3, "i2"), (4, "i3"), (5, "i4")]
+    assert g.held["imu"] == 4

@@ -11,7 +11,7 @@ import pytest
 from escher_bringup.client import GraphClient
 from escher_bringup.commands import output
 from escher_bringup.commands.launch import graph_nodes
-from escher_bringup.fault_matrix import MAX_SLIDE, MU_S_TRUE, FaultMatrix
+from escher_bringup.fault_matrix import COMMAND_TIMEOUT, MAX_SLIDE, MAX_TORQUE_JUMP, MU_S_TRUE, FaultMatrix
 from escher_bringup.graph import Graph
 from tests.graph.support import LOGS, domain, ros_env
 
@@ -22,10 +22,10 @@ pytestmark = [pytest.mark.dds, pytest.mark.slow]
 def matrix():
     d = domain("faults")
     nodes = graph_nodes("box", mu_s=MU_S_TRUE, mu_k=0.4)
-    nodes[0].params["command_timeout"] = 60.0   # a machine under load must not drop the controller
+    nodes[0].params["command_timeout"] = COMMAND_TIMEOUT
     with Graph(nodes, log_dir=LOGS / "faults", env=ros_env(d)) as graph, \
             GraphClient("test_faults", domain_id=d) as client:
-        m = FaultMatrix(client)
+        m = FaultMatrix(client, graph=graph)
         m.prepare()
         yield graph, m
 
@@ -37,11 +37,19 @@ def check(graph, result):
     return result
 
 
-@pytest.mark.parametrize("row", ["loss_10pct_sensors_10s", "silent_left_ft_2s"])
+@pytest.mark.parametrize("row", ["loss_10pct_sensors_10s", "silent_left_ft_2s", "frozen_imu_2s", "silent_imu_2s"])
 def test_a_sensor_fault_while_leaning_on_the_box_neither_fells_nor_slides(matrix, row):
     graph, m = matrix
     r = check(graph, m.run(row))
     assert r.figures["hand_slide_m"] <= MAX_SLIDE
+
+
+def test_the_controller_killed_and_restarted_hands_over_to_joint_hold_and_back(matrix):
+    graph, m = matrix
+    r = check(graph, m.run("controller_killed_and_restarted"))
+    assert r.figures["hold_torque_jump_nm"] <= MAX_TORQUE_JUMP
+    assert r.figures["takeover_torque_jump_nm"] <= MAX_TORQUE_JUMP
+    assert "right_hand" in r.figures["contacts"]
 
 
 def test_an_ft_spike_during_an_estimate_is_never_a_silent_wrong_value(matrix):
@@ -58,13 +66,3 @@ def test_the_box_removed_mid_estimate_aborts_it_with_its_code_and_the_robot_stay
     r = check(graph, m.run("box_removed_during_estimate"))
     assert not r.figures["estimate_success"] and r.figures["estimate_code"] != 0
     assert r.figures["pelvis_drop_m"] <= 0.05
-
-
-@pytest.mark.xfail(reason="a frozen IMU fells the robot (measured 2026-12-25: leaning on the box the slip safeguard "
-                          "tripped 0.7 s into the freeze, pelvis down 1.57 m; on the feet alone after the box removal "
-                          "pelvis down 1.44 m, tilt 131 deg), although the state estimator takes a robot-at-rest IMU "
-                          "sample after 50 ms; the cause is not found yet", strict=False)
-def test_a_frozen_imu_standing_does_not_fell_the_robot(matrix):
-    """Last: after the box removal the robot stands on its feet alone."""
-    graph, m = matrix
-    check(graph, m.run("frozen_imu_2s"))

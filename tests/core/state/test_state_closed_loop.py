@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from escher_core.sim.hardware.evaluation import hand_force, push, stand, walk
+from escher_core.sim.hardware.evaluation import hand_force, push, stale_imu, stand, walk
 
 pytestmark = pytest.mark.slow
 
@@ -49,3 +49,16 @@ def test_walking_2_m_on_the_estimated_state_ends_within_2_percent():
     assert r.position_error_final <= 0.02 * r.distance, f"final position error {r.position_error_final:.4f} m"
     assert abs(math.degrees(r.yaw_error_final)) < 0.4, f"final heading error {math.degrees(r.yaw_error_final):.3f} deg"
     assert r.velocity_rms <= 0.05, f"velocity error rms {r.velocity_rms:.4f} m/s"
+
+
+@pytest.mark.parametrize("kind", ["frozen", "silent"])
+def test_a_stale_imu_for_2_s_standing_leaves_the_estimate_on_leg_odometry(kind):
+    """Issue 18's stale IMU, offline: frozen (its last reading repeated) or silent (its last message
+    held). Before the leg odometry the filter took a robot-at-rest IMU sample alone: the velocity
+    error grew to 46 mm/s in 0.5 s and the controller on it fell over (pelvis from 0.98 m to the
+    floor within 2 s: measured 2026-12-25 on the ideal profile)."""
+    r = stale_imu("realistic", seed=7, duration=2.0, kind=kind)
+    assert r.velocity_error_max <= 0.02, f"velocity error up to {r.velocity_error_max:.4f} m/s"
+    assert r.tilt_error_max <= math.radians(0.2), f"tilt error up to {math.degrees(r.tilt_error_max):.3f} deg"
+    assert r.position_error_max <= 0.005, f"position error up to {r.position_error_max:.4f} m"
+    assert r.pelvis_drop <= 0.01 and r.fallbacks == 0

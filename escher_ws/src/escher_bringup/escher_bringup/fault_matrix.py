@@ -18,8 +18,9 @@ import numpy as np
 from escher_interfaces.srv import EstimateFriction, InjectFault
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
+from sensor_msgs.msg import JointState
 
-from escher_core import topics
+from escher_core import messages, topics
 from escher_core.model import names
 from escher_core.rotations import tilt_angle
 
@@ -35,14 +36,21 @@ STANDING_FAULTS = {                 # row -> (kind, target, duration s, magnitud
     "loss_10pct_sensors_10s": ("loss", "sensors", 10.0, 0.0, 0.10),
     "silent_left_ft_2s": ("silent", topics.LEFT_ANKLE_FT, 2.0, 0.0, 0.0),
     "frozen_imu_2s": ("frozen", topics.IMU, 2.0, 0.0, 0.0),
+    "silent_imu_2s": ("silent", topics.IMU, 2.0, 0.0, 0.0),
 }
 SPIKE = ("spike", topics.LEFT_ANKLE_FT, 0.05, 200.0, 0.0)   # 200 N on the left F/T's normal for 50 ms
+CONTROLLER = topics.MOMENTUM_CONTROLLER     # the node the process row kills and restarts
+# the comms manager's command_timeout in the matrix's graph (s of wall time): a killed controller's
+# publisher is gone once DDS notices (its lease) and this long silent; a matched one that stalls
+# (a loaded machine) is waited for 30 times as long
+COMMAND_TIMEOUT = 10.0
+HOLD_TIME = 2.0                     # s of sim time in the comms manager's joint hold before the restart
+MAX_TORQUE_JUMP = 10.0              # N m: largest one-tick change of a joint's measured effort at a switch (steady control: 1.6; stand-prep hold: 68)
 WAIT = 1800.0                       # s of wall time a row may take (a loaded 2-core machine runs at 0.05x)
-# the frozen IMU last: it fells the robot (measured 2026-12-25, with the box and on the feet alone,
-# although the state estimator takes a robot-at-rest IMU sample after stale_after; not understood
-# yet: this row FAILS), and after the box removal it runs standing on the feet alone
-ROW_ORDER = ("loss_10pct_sensors_10s", "silent_left_ft_2s", "spike_left_ft_during_estimate",
-             "box_removed_during_estimate", "frozen_imu_2s")
+# a stale IMU (frozen, or silent with its last message held) leaves the base estimate on the leg
+# odometry (escher_core.state.imu_watch); after the box removal only a standing row may follow
+ROW_ORDER = ("loss_10pct_sensors_10s", "silent_left_ft_2s", "frozen_imu_2s", "silent_imu_2s",
+             "controller_killed_and_restarted", "spike_left_ft_during_estimate", "box_removed_during_estimate")
 
 
 class MatrixError(RuntimeError):
@@ -88,6 +96,36 @@ class Watch:
 
 
 @dataclass
+class EffortWatch:
+    """The measured efforts (N m) per tick, and the stamps (s) of the effort commands (who drives
+    the robot: a command answering a tick, or the comms manager's joint hold), while subscribed."""
+
+    efforts: list = field(default_factory=list)      # (stamp s, efforts (n,))
+    commands: list = field(default_factory=list)     # stamp s of each effort command
+    subscriptions: list = field(default_factory=list)
+
+    def start(self, node) -> None:
+        self.subscriptions = [node.create_subscription(JointState, topics.JOINT_STATES, self.on_joint_state, 1000),
+                              node.create_subscription(JointState, topics.EFFORT_COMMANDS, self.on_command, 1000)]
+
+    def stop(self, node) -> None:
+        for sub in self.subscriptions:
+            node.destroy_subscription(sub)
+        self.subscriptions = []
+
+    def on_joint_state(self, msg: JointState) -> None:
+        self.efforts.append((messages.stamp_seconds(msg), np.array(msg.effort)))
+
+    def on_command(self, msg: JointState) -> None:
+        self.commands.append(messages.stamp_seconds(msg))
+
+    def largest_jump(self, t0: float, t1: float) -> float:
+        """N m: the largest change of one joint's effort between two ticks in [t0, t1] s."""
+        rows = sorted((t, e) for t, e in self.efforts if t0 <= t <= t1)
+        return max((float(np.max(np.abs(b - a))) for (_, a), (_, b) in zip(rows, rows[1:])), default=math.nan)
+
+
+@dataclass
 class RowResult:
     fault: str
     expected: str
@@ -103,8 +141,9 @@ class RowResult:
 class FaultMatrix:
     """The rows on a GraphClient of a running box-scene graph (its own subscriptions to the truth)."""
 
-    def __init__(self, client, say: Callable[[str], None] = lambda _text: None) -> None:
-        self.client, self.say = client, say
+    def __init__(self, client, say: Callable[[str], None] = lambda _text: None, graph=None) -> None:
+        """`graph` (escher_bringup.graph.Graph): the processes, for the rows that kill a node."""
+        self.client, self.say, self.graph = client, say, graph
         self.watch = Watch()
         client.node.create_subscription(Odometry, topics.GROUND_TRUTH_ODOMETRY, self.watch.on_odom, 100)
         client.node.create_subscription(PoseStamped, topics.ground_truth_hand(HAND, "pose"), self.watch.on_palm, 100)
@@ -203,9 +242,53 @@ class FaultMatrix:
                          f"estimate aborted with a code, {HAND} dropped from the contacts, no fall",
                          f"{outcome(res)}; contacts {f['contacts']}; {describe(f)}", ok, f)
 
+    def controller_killed_and_restarted(self) -> RowResult:
+        """SIGKILL the momentum controller while the palm leans on the box; the comms manager holds
+        the joints; HOLD_TIME s later the controller is started again and takes over from the
+        motion manager's latched contact set. Judged: no fall, no slide, the hand still a contact,
+        and the largest one-tick change of a measured joint effort at either switch against the
+        steady one before the kill."""
+        if self.graph is None:
+            raise MatrixError("the controller row needs the graph's processes (FaultMatrix(graph=...))")
+        c, e = self.client, EffortWatch()
+        self.watch.reset()
+        e.start(c.node)
+        c.wait_sim(0.5, timeout=WAIT)
+        t_kill = c.sim_time
+        self.graph.kill(CONTROLLER)
+        self.say(f"{CONTROLLER} killed (SIGKILL) at t = {t_kill:.3f} s")
+        c.wait_sim(HOLD_TIME, timeout=WAIT)          # sim time moves on only once the joint hold took over
+        last_command = max((t for t in e.commands if t <= c.sim_time), default=math.nan)
+        t_restart = c.sim_time
+        self.graph.restart(CONTROLLER)
+        self.say(f"{CONTROLLER} restarted at t = {t_restart:.3f} s")
+        back = lambda: any(t > t_restart for t in e.commands)   # noqa: E731
+        if not c.spin_until(back, WAIT):
+            raise MatrixError(f"the restarted {CONTROLLER} sent no command within {WAIT} s")
+        t_back = min(t for t in e.commands if t > t_restart)
+        c.wait_sim(2.0, timeout=WAIT)
+        e.stop(c.node)
+        f = self.watch.figures()
+        contacts = list(c.motion_state.contacts) if c.motion_state else []
+        steady = e.largest_jump(t_kill - 0.5, t_kill - 0.01)
+        hold_jump = e.largest_jump(last_command - 0.005, last_command + 0.05)
+        takeover_jump = e.largest_jump(t_back - 0.005, t_back + 0.05)
+        f.update(joint_hold_from_s=last_command, controller_back_s=t_back, steady_torque_jump_nm=steady,
+                 hold_torque_jump_nm=hold_jump, takeover_torque_jump_nm=takeover_jump, contacts=contacts)
+        ok = (self.watch.upright() and f["hand_slide_m"] <= MAX_SLIDE and not self.fell() and HAND in contacts
+              and hold_jump <= MAX_TORQUE_JUMP and takeover_jump <= MAX_TORQUE_JUMP)
+        return RowResult(f"{CONTROLLER} SIGKILL, joint hold {HOLD_TIME:g} s, restarted",
+                         f"joint hold at once, the restarted controller takes over; no fall, slide <= {MAX_SLIDE} m, "
+                         f"{HAND} still a contact, one-tick effort change <= {MAX_TORQUE_JUMP:g} N m at each switch",
+                         f"last command t = {last_command:.3f} s, controller back t = {t_back:.3f} s; effort jump "
+                         f"{hold_jump:.1f} N m into the hold, {takeover_jump:.1f} N m at the takeover (steady "
+                         f"{steady:.1f}); contacts {contacts}; {describe(f)}", ok, f)
+
     def run(self, name: str) -> RowResult:
         if name in STANDING_FAULTS:
             return self.standing(name)
+        if name == "controller_killed_and_restarted":
+            return self.controller_killed_and_restarted()
         if name == "spike_left_ft_during_estimate":
             return self.spike_during_estimate()
         if name == "box_removed_during_estimate":

@@ -92,14 +92,34 @@ class Graph:
     def start(self) -> "Graph":
         self.log_dir.mkdir(parents=True, exist_ok=True)
         for spec in self.nodes:
-            log = open(self.log_path(spec.name), "w")
-            proc = subprocess.Popen(self.command(spec), env=self.env, stdout=subprocess.PIPE,
-                                    stderr=subprocess.STDOUT, text=True, bufsize=1)
-            self.procs[spec.name] = proc
-            thread = threading.Thread(target=self._pump, args=(spec.name, proc, log), daemon=True)
-            thread.start()
-            self.threads.append(thread)
+            self._spawn(spec, "w")
         return self
+
+    def _spawn(self, spec: NodeSpec, mode: str) -> None:
+        log = open(self.log_path(spec.name), mode)
+        proc = subprocess.Popen(self.command(spec), env=self.env, stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True, bufsize=1)
+        self.procs[spec.name] = proc
+        thread = threading.Thread(target=self._pump, args=(spec.name, proc, log), daemon=True)
+        thread.start()
+        self.threads.append(thread)
+
+    def kill(self, name: str) -> None:
+        """SIGKILL node `name` (a process fault, issue 18: no shutdown, no goodbye on DDS)."""
+        proc = self._proc(name)
+        proc.kill()
+        proc.wait(10)
+
+    def restart(self, name: str) -> None:
+        """Start node `name` again, as it was launched (its log goes on in the same file)."""
+        if self._proc(name).poll() is None:
+            raise ValueError(f"node '{name}' is still running: kill it first")
+        self._spawn(next(spec for spec in self.nodes if spec.name == name), "a")
+
+    def _proc(self, name: str) -> subprocess.Popen:
+        if name not in self.procs:
+            raise ValueError(f"node '{name}' is not in this graph (its nodes: {', '.join(self.procs)})")
+        return self.procs[name]
 
     def _pump(self, name: str, proc: subprocess.Popen, log) -> None:
         for line in proc.stdout:

@@ -15,7 +15,10 @@ nominal stance (stand-prep) and the loop does not wait (so a slow controller may
 once it commands, a command answering a later tick than the awaited one means it never got that
 one, and the later command drives the step instead of a stall). In lockstep a slow controller is waited
 for; one whose command publisher has gone is dropped after `command_timeout` s (wall time), one
-that is matched but silent for STALL_TIMEOUTS times that, and the robot goes back to joint hold.
+that is matched but silent for STALL_TIMEOUTS times that, and the robot goes back to joint hold:
+of the posture it is in, with the last command as feedforward (drop_controller), until a
+controller commands again. In lockstep the physics waits meanwhile, so the hold drives the very
+next step after the last command's.
 
 The Imu message carries the covariances of the sensor model (escher_core/sim/hardware/covariance.py:
 the per-sample noise variances; the orientation's grows with the yaw drift of the IMU's own filter).
@@ -132,6 +135,7 @@ class CommsManager(Node):
         self.faults = SensorFaults()
         self.faulted_ticks: set[int] = set()   # stamps (ns) at which a fault dropped a sensor message
         self.applied: np.ndarray | None = None  # the efforts of the last step a command drove
+        self.drop_hold: tuple | None = None     # (posture rad, feedforward N m) held since a controller's drop
 
         self.pub_clock = self.create_publisher(Clock, topics.CLOCK, SENSOR_QOS)
         self.pub_joints = self.create_publisher(JointState, topics.JOINT_STATES, SENSOR_QOS)
@@ -186,6 +190,7 @@ class CommsManager(Node):
         self.last_command_wall = time.monotonic()
         if not self.controller_active and not self.forced_hold:
             self.controller_active = True
+            self.drop_hold = None
             self.get_logger().info("controller connected: leaving joint hold")
 
     def poll_commands(self) -> None:
@@ -371,10 +376,8 @@ class CommsManager(Node):
             silent = time.monotonic() - self.last_command_wall
             gone = self.command_sub.get_publisher_count() == 0
             if silent > (timeout if gone else STALL_TIMEOUTS * timeout):
-                self.controller_active = False
-                why = "its command publisher is gone" if gone else "it is matched but stalled"
-                self.get_logger().warn(f"no effort command for {silent:.2f} s ({why}): controller dropped, "
-                                       "robot back in joint hold")
+                self.drop_controller("its command publisher is gone" if gone else "it is matched but stalled",
+                                     silent)
                 return None
             if silent > (warned + 1) * timeout:
                 warned += 1
@@ -382,6 +385,22 @@ class CommsManager(Node):
                                        "(lockstep: a slow controller is waited for)")
             self.command_waiter.wait(min(max(timeout, 0.0), 0.01))   # short slices: rclpy.ok() stays watched
         return None
+
+    def drop_controller(self, why: str, silent: float) -> None:
+        """Back to joint hold, of the posture the robot is in, with the last command as feedforward
+        (issue 18: a controller that went away leaves the robot as it held it, not pulled to
+        stand-prep: a palm on a box stays there, and the switch has no torque jump)."""
+        self.controller_active = False
+        last = self.applied if self.applied is not None else self.last_efforts
+        self.drop_hold = (self.world.joint_positions(), None if last is None else last.copy())
+        self.get_logger().warn(f"no effort command for {silent:.2f} s ({why}): controller dropped, robot in "
+                               "joint hold of its current posture (the last command as feedforward)")
+
+    def hold_efforts(self) -> np.ndarray:
+        """The joint hold: of the posture at a controller's drop, else stand-prep."""
+        if self.drop_hold is None or self.forced_hold:
+            return self.world.joint_hold_efforts()
+        return self.world.joint_hold_efforts(*self.drop_hold)
 
     def answer_after(self, stamp_ns: int) -> np.ndarray | None:
         """The command answering the first tick after `stamp_ns`, if one has come (it stays pending:
@@ -439,7 +458,7 @@ class CommsManager(Node):
                 self.pending = {k: e for k, e in self.pending.items() if k > keep_after}
             previous_ns = stamp_ns
             for _ in range(self.substeps):
-                self.world.step(efforts if efforts is not None else self.world.joint_hold_efforts())
+                self.world.step(efforts if efforts is not None else self.hold_efforts())
             if not lockstep:  # free-running real time
                 lag = (self.world.time - sim_start) - (time.monotonic() - wall_start)
                 if lag > 0:

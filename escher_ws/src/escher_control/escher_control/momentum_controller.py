@@ -57,6 +57,7 @@ from escher_core.control.handover import Handover
 from escher_core.model import names
 from escher_core.stamps import StampGroups
 from escher_ros.conversions import fill_vector, fill_wrench, time_from_ns
+from escher_ros.log_throttle import LogThrottle
 from escher_ros.intake import CallbackFirstLock, IntakeThread, TakenByCaller, serialized, taken_by_intake
 from escher_ros.node_main import run_node
 from escher_ros.parameters import NodeParameters
@@ -88,6 +89,7 @@ class MomentumControllerNode(Node):
         self.ticks = StampGroups(("joints", "odom"), TICK_HORIZON_NS, hold="topic")
         self.last_t = 0.0
         self.handover = Handover(self.ctrl.config)
+        self.throttle = LogThrottle(2.0)    # s of sim time between two "waiting" lines (the 1 kHz path)
 
         self.pub_effort = self.create_publisher(JointState, topics.EFFORT_COMMANDS, RELIABLE)
         self.pub_status = self.create_publisher(ControllerStatus, private(topics.CONTROLLER_STATUS), RELIABLE)
@@ -154,9 +156,8 @@ class MomentumControllerNode(Node):
             return
         for stamp_ns, parts in self.ticks.add(role, messages.stamp_nanoseconds(msg), msg):
             self.on_tick(stamp_ns, parts["joints"], parts["odom"])
-        if role == "joints" and self.last_t == 0.0:
-            self.get_logger().info(f"waiting for {self.odom_sub.topic_name} (the state estimator)",
-                                   throttle_duration_sec=2.0)
+        if role == "joints" and self.last_t == 0.0 and self.throttle.allow("odom", messages.stamp_nanoseconds(msg)):
+            self.get_logger().info(f"waiting for {self.odom_sub.topic_name} (the state estimator)")
 
     def on_contact_set(self, msg: ContactSet) -> None:
         try:

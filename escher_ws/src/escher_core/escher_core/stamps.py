@@ -17,9 +17,11 @@ Holding (issue 18, a lost or silent sensor message; `hold`):
   "topic"   a group left incomplete by a lost message is filled from that topic's previous message
             once a newer message of the same topic arrives (the controller: joint states and base
             estimate come from different nodes, so another topic being ahead proves nothing)
-  "sample"  also once every topic the group has got has a newer message (the state estimator, whose
+  "sample"  also once a newer group has every topic this one has got (the state estimator, whose
             inputs all come from the comms manager in tick order: in lockstep the next tick is the
             only newer data that will come, so a silent topic would otherwise stall the graph)
+A message that arrives after its group was handed out (filled) is still kept to hold from, so a
+topic that keeps arriving just late is held from its freshest message, never from one old one.
 `held[role]` counts the groups a role was filled in; `held_since[role]` is the stamp (ns) of the
 first group of the current run of held groups of that role (None while it arrives).
 """
@@ -67,11 +69,12 @@ class StampGroups:
             for items in self.history.values():
                 items.clear()
         if stamp_ns <= self.last_stamp:
+            if self.hold is not None:      # too late for its group, still the freshest to hold from
+                self._remember(role, int(stamp_ns), item)
             return []
         self.partial.setdefault(int(stamp_ns), {})[role] = item
         if self.hold is not None:
-            self.history[role].append((int(stamp_ns), item))
-            self.newest[role] = max(self.newest.get(role, -1), int(stamp_ns))
+            self._remember(role, int(stamp_ns), item)
             self._fill()
             if self.held_since[role] is not None and self.held_since[role] < stamp_ns and not any(
                     role not in parts for parts in self.partial.values()):
@@ -91,6 +94,23 @@ class StampGroups:
             self.last_stamp = oldest
         return done
 
+    def _remember(self, role: str, stamp: int, item) -> None:
+        """Keep `item` to hold from, in stamp order (one that arrived late goes in its place)."""
+        items = self.history[role]
+        if items and stamp < items[-1][0]:
+            k = len(items)
+            while k and items[k - 1][0] > stamp:
+                k -= 1
+            if len(items) == items.maxlen:
+                if k == 0:
+                    return
+                items.popleft()
+                k -= 1
+            items.insert(k, (stamp, item))
+        else:
+            items.append((stamp, item))
+        self.newest[role] = max(self.newest.get(role, -1), stamp)
+
     def _before(self, role: str, stamp: int):
         """The newest item of `role` stamped before `stamp`, or None."""
         for s, item in reversed(self.history[role]):
@@ -106,7 +126,10 @@ class StampGroups:
             missing = self.roles - parts.keys()
             if not missing:
                 continue
-            overtaken = self.hold == "sample" and all(self.newest.get(r, -1) > stamp for r in parts)
+            # the next tick has come in full but for the same missing topics (not merely one of
+            # its messages: in a backlog the missing one may be just behind)
+            overtaken = self.hold == "sample" and any(
+                s > stamp and parts.keys() <= later.keys() for s, later in self.partial.items())
             for role in missing:
                 if not (overtaken or self.newest.get(role, -1) > stamp):
                     continue

@@ -3,7 +3,10 @@
 A thin adapter around escher_core.state.BaseStateEstimator: a kinematic-inertial EKF (IMU
 propagation, leg-kinematics updates of the feet in contact; Bloesch et al. 2012 with the flat
 feet of Rotella et al. 2014). Each sensor sample (the messages of one stamp) gives one estimate,
-published with that stamp: in lockstep the controller answers a tick once it has it.
+published with that stamp: in lockstep the controller answers a tick once it has it. A lost
+sensor message is filled from its topic's previous one (escher_core.stamps); an IMU that repeats
+one reading for `stale_after` s (frozen, or silent and held) is stale (escher_core.state.imu_watch)
+and the filter runs on leg odometry until it reads a new value (issue 18).
 
 Names: escher_core.topics (relative). It reads what the robot's hardware publishes and the motion
 manager's plan, nothing of the simulator.
@@ -37,7 +40,9 @@ from escher_core import messages, topics
 from escher_core.model import names
 from escher_core.stamps import StampGroups
 from escher_core.state import BaseEstimate, BaseStateEstimator, EstimatorConfig
+from escher_core.state.imu_watch import ImuWatch
 from escher_ros.conversions import fill_quaternion, fill_vector, time_from_ns
+from escher_ros.log_throttle import LogThrottle
 from escher_ros.intake import CallbackFirstLock, IntakeThread, TakenByCaller, serialized, taken_by_intake
 from escher_ros.node_main import run_node
 from escher_ros.parameters import NodeParameters
@@ -72,8 +77,8 @@ class StateEstimatorNode(Node):
         self.samples = StampGroups(self.roles.values(), HORIZON_NS, hold="sample")
         self.stale_after_ns = int(p["stale_after"] * 1e9)
         self.topic_of = {role: topic for topic, role in self.roles.items()}
-        self.imu_values: tuple | None = None       # the previous sample's IMU numbers
-        self.imu_same_since: int | None = None     # ns: the IMU has repeated them since (frozen or held)
+        self.imu_watch = ImuWatch(p["stale_after"])   # a frozen or silent IMU repeats one reading
+        self.throttle = LogThrottle(0.5)               # s of sim time between two warnings of one kind
         self.pub_odom = self.create_publisher(Odometry, topics.ODOMETRY, ODOM_QOS)
         self.msg = Odometry(header=Header(frame_id=names.WORLD_FRAME), child_frame_id=names.BASE_FRAME)
         self.create_subscription(ContactSet, topics.CONTACT_SET, serialized(self.lock, self.on_contact_set), LATCHED)
@@ -98,44 +103,40 @@ class StateEstimatorNode(Node):
         """One estimate from the messages of one stamp; a malformed sample is skipped with a warning;
         a topic held (its previous message standing in) for more than stale_after is named."""
         for role, since in self.samples.held_since.items():
-            if since is not None and stamp_ns - since > self.stale_after_ns:
+            if since is not None and stamp_ns - since > self.stale_after_ns and self.throttle.allow(role, stamp_ns):
                 self.get_logger().warn(f"{self.topic_of[role]} stale for {(stamp_ns - since) * 1e-9:.3f} s: its last "
-                                       "message stands in", throttle_duration_sec=0.5)
+                                       "message stands in")
         was_started = self.estimator.started
         try:
-            q, _, _ = self.joint_order.arrays(parts["joints"])
+            q, qd, _ = self.joint_order.arrays(parts["joints"])
             f, w, _ = messages.imu(parts["imu"])
-            if self.imu_stale(stamp_ns, f, w) and was_started:
-                f, w = self.estimator.still_imu()
+            stale = self.imu_stale(stamp_ns, f, w) and was_started
             normal = {foot: parts[foot].wrench.force.z for foot in names.FEET}
-            estimate = self.estimator.step(stamp_ns * 1e-9, f, w, q, normal, self.contact_set)
+            estimate = self.estimator.step(stamp_ns * 1e-9, f, w, q, normal, self.contact_set,
+                                           joint_velocities=qd, imu_stale=stale)
         except ValueError as err:
-            self.get_logger().warn(f"sensor sample skipped: {err}", throttle_duration_sec=1.0)
+            if self.throttle.allow("skipped", stamp_ns):
+                self.get_logger().warn(f"sensor sample skipped: {err}")
             return
         if estimate is None:
-            self.get_logger().info("waiting for the robot to stand still on both feet",
-                                   throttle_duration_sec=2.0)
+            if self.throttle.allow("waiting", stamp_ns):
+                self.get_logger().info("waiting for the robot to stand still on both feet")
             return
         if not was_started:
             self.get_logger().info(f"base estimate started at t = {stamp_ns * 1e-9:.3f} s")
         self.publish(stamp_ns, estimate)
 
     def imu_stale(self, stamp_ns: int, f: np.ndarray, w: np.ndarray) -> bool:
-        """True once the IMU has repeated the same numbers for more than stale_after (a frozen sensor
-        or a silent one whose last message stands in: a live IMU's noise never repeats): the filter
-        then takes the sample of a robot at rest (BaseStateEstimator.still_imu) and says so."""
-        values = (*f, *w)
-        if values != self.imu_values:
-            self.imu_values, self.imu_same_since = values, None
-            return False
-        if self.imu_same_since is None:
-            self.imu_same_since = stamp_ns
-        stale = stamp_ns - self.imu_same_since > self.stale_after_ns
-        if stale:
+        """True once the IMU has repeated one reading for more than stale_after (core ImuWatch: a
+        frozen sensor, or a silent one whose last message stands in); the filter then runs on leg
+        odometry, and says so."""
+        t = stamp_ns * 1e-9
+        stale = self.imu_watch.stale(t, f, w)
+        if stale and self.throttle.allow("imu_repeats", stamp_ns):
             self.get_logger().warn(f"{self.topic_of['imu']} repeats one reading for "
-                                   f"{(stamp_ns - self.imu_same_since) * 1e-9:.3f} s (frozen or silent): the "
-                                   "estimate assumes the robot at rest, corrected by the leg kinematics",
-                                   throttle_duration_sec=0.5)
+                                   f"{self.imu_watch.repeated_for(t):.3f} s (frozen or silent): the estimate "
+                                   "runs on the leg odometry (no acceleration, the rate and velocity from the "
+                                   "stance soles)")
         return stale
 
     def publish(self, stamp_ns: int, e: BaseEstimate) -> None:

@@ -31,16 +31,16 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from escher_bringup.client import GraphClient, GraphError
-    from escher_bringup.fault_matrix import MU_S_TRUE, ROW_ORDER, FaultMatrix, MatrixError
+    from escher_bringup.fault_matrix import COMMAND_TIMEOUT, MU_S_TRUE, ROW_ORDER, FaultMatrix, MatrixError
     from escher_bringup.graph import Graph
 
     wall0 = time.monotonic()
     nodes = graph_nodes("box", mu_s=MU_S_TRUE, mu_k=0.4, sensors=args.sensors, seed=args.seed)
-    nodes[0].params["command_timeout"] = 60.0   # a loaded machine must not drop the controller
+    nodes[0].params["command_timeout"] = COMMAND_TIMEOUT
     rows = [r for r in ROW_ORDER if r in args.rows]
     results = []
     with Graph(nodes) as graph, GraphClient("escher_faults") as client:
-        matrix = FaultMatrix(client, say)
+        matrix = FaultMatrix(client, say, graph=graph)
         try:
             say(f"starting {', '.join(spec.name for spec in nodes)}")
             matrix.prepare()

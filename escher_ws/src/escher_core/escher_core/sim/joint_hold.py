@@ -1,7 +1,10 @@
 """Joint hold (stand-prep): the joint PD that holds ESCHER in a posture while no controller commands,
 what the comms manager applies until the momentum controller takes over.
 
-    tau = clip(Kp (q_ref - q) - Kd qdot, -tau_max, tau_max)     (N*m)
+    tau = clip(tau_ff + Kp (q_ref - q) - Kd qdot, -tau_max, tau_max)     (N*m)
+
+tau_ff is 0 for stand-prep; for the hold after a controller went away, q_ref is the posture and
+tau_ff the command at that moment (the comms manager's fallback, issue 18).
 
 Gains by joint-name part (N*m/rad, N*m*s/rad). The legs must be stiff: the standing robot is an
 inverted pendulum (m g h = 755 N*m/rad) on hip, knee and ankle in series. Damping is bounded by the
@@ -54,8 +57,13 @@ class JointHold:
         self.kp = np.where(legs, gains[:, 0] * np.sqrt(slow), np.minimum(gains[:, 0], 0.05 * m_ii / dt**2))
         self.kd = np.where(legs, gains[:, 1] * slow, np.minimum(gains[:, 1], 0.3 * m_ii / dt))
 
-    def efforts(self, q: np.ndarray, qd: np.ndarray, target: np.ndarray | None = None) -> np.ndarray:
-        """Efforts (N*m) holding `target` (default: the hold target) at joint angles q, rates qd."""
+    def efforts(self, q: np.ndarray, qd: np.ndarray, target: np.ndarray | None = None,
+                feedforward: np.ndarray | None = None) -> np.ndarray:
+        """Efforts (N*m) holding `target` (default: the hold target) at joint angles q, rates qd,
+        with `feedforward` (N*m) added before the clamp (the last command of a controller that
+        went away: the switch to the hold is then continuous)."""
         q_ref = self.target if target is None else target
         tau = self.kp * (q_ref - q) - self.kd * qd
+        if feedforward is not None:
+            tau = tau + feedforward
         return np.clip(tau, -self.effort_limits, self.effort_limits)

@@ -201,12 +201,13 @@ class EscherWorld(PhysicsClient):
         base_q, base_v = self.body.base_link_state()
         self._imu.update(quat_to_matrix(base_q[3:7]), base_q[3:7], base_v[:3], base_v[3:], self.dt)
 
-    def joint_hold_efforts(self, target: str | Mapping[str, float] | np.ndarray | None = None
-                           ) -> np.ndarray:
+    def joint_hold_efforts(self, target: str | Mapping[str, float] | np.ndarray | None = None,
+                           feedforward: np.ndarray | None = None) -> np.ndarray:
         """Joint PD to the hold posture (stand-prep, joint_hold.py), N*m, clamped.
 
         target: None (the scenario's hold_posture, `hold.target`), a posture name or name->angle
-        dict (escher_core.model.postures), or 38 angles in joint_names order (rad)."""
+        dict (escher_core.model.postures), or 38 angles in joint_names order (rad); feedforward:
+        38 efforts (N*m) added (the hold of a controller that went away)."""
         if target is None:
             q_ref = None
         elif isinstance(target, (Mapping, str)):
@@ -217,7 +218,11 @@ class EscherWorld(PhysicsClient):
                 raise ValueError(f"hold target: expected {self.n_joints} finite joint angles, "
                                  f"got shape {q_ref.shape}")
         q, qd, _ = self.body.joint_states()
-        return self.hold.efforts(q, qd, q_ref)
+        return self.hold.efforts(q, qd, q_ref, feedforward)
+
+    def joint_positions(self) -> np.ndarray:
+        """(38,) rad, the joints' true angles (what the hardware's own joint PD runs on)."""
+        return np.array(self.body.joint_states()[0], dtype=float)
 
     # ------------------------------------------------------------------ disturbances
     def apply_wrench(self, link: str, force, torque=(0.0, 0.0, 0.0), duration: float = 0.0) -> None:

@@ -36,6 +36,10 @@ class EstimatorConfig(FromParameters):
     # leg kinematics measurement noise (sole pose in the IMU frame), std per axis
     kinematic_position_std: float
     kinematic_rotation_std: float
+    # leg odometry while the IMU is stale (repeats one reading for stale_after s)
+    stale_after: float
+    kinematic_velocity_std: float
+    imu_stale_accel_noise_density: float
     # initial uncertainty
     initial_position_std: float
     initial_velocity_std: float

@@ -16,6 +16,8 @@ Prediction (f, w: bias-corrected specific force and rate):
 Measurement of foot i (s_i, C_i: sole position and rotation in the IMU frame, from the encoders):
     s_i = R^T (d_i - p)          H: dp -R^T, dth R^T [d_i - p]x, dd_i R^T
     Log(C_i Q_i^T R) = 0         H: dth -R^T, dphi_i R^T
+Velocity measurement (leg odometry, used while the IMU is stale; u: the IMU's velocity in its frame):
+    u = R^T v                    H: dv R^T, dth R^T [v]x
 """
 from __future__ import annotations
 
@@ -158,6 +160,21 @@ class FlatFootEkf:
         self.P = self.P - K @ PHt.T
         self.P = 0.5 * (self.P + self.P.T)
         self._inject(dx)
+
+    def update_velocity(self, u, std: float) -> None:
+        """Velocity update (module docstring): u (3,) m/s, the IMU origin's velocity in the IMU frame
+        as the leg kinematics give it, with `std` m/s per axis."""
+        H = np.zeros((3, self.n))
+        Rt = self.R.T
+        H[:, V] = Rt
+        H[:, TH] = Rt @ pin.skew(self.v)
+        y = np.asarray(u, float) - Rt @ self.v
+        PHt = self.P @ H.T
+        S = H @ PHt + np.eye(3) * std ** 2
+        K = PHt @ np.linalg.inv(0.5 * (S + S.T))
+        self.P = self.P - K @ PHt.T
+        self.P = 0.5 * (self.P + self.P.T)
+        self._inject(K @ y)
 
     def _inject(self, dx: np.ndarray) -> None:
         self.p = self.p + dx[P]

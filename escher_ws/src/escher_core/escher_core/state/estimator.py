@@ -94,6 +94,9 @@ class BaseStateEstimator:
         self._q_foot = np.r_[np.full(3, c.foot_position_walk ** 2), np.full(3, c.foot_rotation_walk ** 2)]
         self._q_foot_alone = self._q_foot.copy()
         self._q_foot_alone[5] = c.single_support_yaw_walk ** 2
+        # while the IMU is stale: no acceleration is predicted, and this much of it is allowed
+        self._q_stale = self._q_core.copy()
+        self._q_stale[3:6] = c.imu_stale_accel_noise_density ** 2
         self.started = False
         self._t: float | None = None
         self._dt = 1e-3          # s, the last sample period (the gyro noise in the twist covariance)
@@ -138,10 +141,14 @@ class BaseStateEstimator:
     # ------------------------------------------------------------------ one sample
     def step(self, t: float, specific_force, angular_velocity, joint_positions,
              normal_forces: Mapping[str, float],
-             contact_set: Collection[str] | None = None) -> BaseEstimate | None:
+             contact_set: Collection[str] | None = None, joint_velocities=None,
+             imu_stale: bool = False) -> BaseEstimate | None:
         """One sample at time t (s): IMU specific force (m/s^2) and rate (rad/s) in its frame, joint
         angles (rad, model order), each ankle's F/T z force (side or foot -> N) and optionally the
         motion manager's contact names.
+
+        imu_stale (an ImuWatch said so; needs joint_velocities, rad/s): the IMU sample says nothing
+        and the filter runs on leg odometry (_leg_odometry).
 
         None while not started: the start needs both feet loaded and flat (their kinematic tilts
         within start_sole_mismatch) and the IMU reading about g. The IMU's own orientation is not
@@ -167,7 +174,12 @@ class BaseStateEstimator:
         ekf = self.ekf
         self._dt = t - self._t
         alone = sum(ekf.stance.values()) == 1
-        ekf.predict(f, w, self._dt, self._q_core, self._q_foot_alone if alone else self._q_foot)
+        odometry = self._leg_odometry(joint_positions, joint_velocities, soles) if imu_stale else None
+        if odometry is not None:
+            f, w = self.still_imu()
+            w = w + odometry[0]
+        ekf.predict(f, w, self._dt, self._q_stale if odometry is not None else self._q_core,
+                    self._q_foot_alone if alone else self._q_foot)
         self._t = t
         for foot, on in contact.items():
             if on and not ekf.stance[foot]:
@@ -175,7 +187,25 @@ class BaseStateEstimator:
             elif not on and ekf.stance[foot]:
                 ekf.lift_off(foot)
         ekf.update(soles, c.kinematic_position_std, c.kinematic_rotation_std)
+        if odometry is not None:
+            ekf.update_velocity(odometry[1], c.kinematic_velocity_std)
         return self.estimate(w)
+
+    def _leg_odometry(self, joint_positions, joint_velocities, soles) -> tuple[np.ndarray, np.ndarray] | None:
+        """The IMU's (rate rad/s, velocity m/s) in its frame from the stance soles at rest, the mean
+        over them; None with no stance sole (the IMU sample, stale or not, is all there is).
+
+        A sole at rest in the world (Q = R C, d = p + R s constant) gives w = -w_rel and
+        R^T v = -(w x s + s_dot), with (s_dot, w_rel) the sole's rates relative to the IMU."""
+        if joint_velocities is None:
+            raise ValueError("imu_stale needs the joint velocities (rad/s) for the leg odometry")
+        stance = [foot for foot in FEET if self.ekf.stance[foot]]
+        if not stance:
+            return None
+        rates = self.kin.sole_rates(joint_positions, joint_velocities, soles)
+        w = -np.mean([rates[foot][1] for foot in stance], axis=0)
+        u = -np.mean([cross(w, soles[foot][0]) + rates[foot][0] for foot in stance], axis=0)
+        return w, u
 
     # ------------------------------------------------------------------ output
     def estimate(self, rate) -> BaseEstimate:
@@ -203,8 +233,9 @@ class BaseStateEstimator:
 
     def still_imu(self) -> tuple[np.ndarray, np.ndarray]:
         """The IMU sample (m/s^2, rad/s, IMU frame) of a robot at rest under the current estimate:
-        what stands in for a stale IMU (issue 18). predict() then integrates no acceleration
-        (R (f - b_a) + g = 0) and no rate (w - b_g = 0); the leg kinematics keep correcting it."""
+        predict() then integrates no acceleration (R (f - b_a) + g = 0) and no rate (w - b_g = 0).
+        A stale IMU's stand-in adds the leg odometry's rate to it (step(imu_stale=True)): this
+        alone let the closed loop fall (issue 18, measured 2026-12-25)."""
         e = self.ekf
         return e.R.T @ np.array([0.0, 0.0, G]) + e.ba, e.bg.copy()
 

@@ -13,6 +13,8 @@ import pinocchio as pin
 from escher_core.model import RobotModel
 from escher_core.model.names import BASE_FRAME, CONTACT_FRAMES, FEET, IMU_FRAME
 
+RATE_STEP = 1e-3    # s, the step along the joint rates of sole_rates' difference
+
 
 class LegKinematics:
     def __init__(self, model: RobotModel | None = None):
@@ -32,6 +34,19 @@ class LegKinematics:
             raise ValueError("the model's joint order differs from Pinocchio's: leg kinematics needs them equal")
         self._data = m.model.createData()
         self._frames = {foot: m.model.getFrameId(CONTACT_FRAMES[foot]) for foot in FEET}
+
+    def sole_rates(self, joint_positions: np.ndarray, joint_velocities: np.ndarray,
+                   soles: dict | None = None) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """foot -> (sole velocity (3,) m/s, sole angular velocity (3,) rad/s) relative to the IMU, in
+        the IMU frame, at the joint angles (rad) and rates (rad/s): the forward kinematics one
+        RATE_STEP s along the rates (a first-order difference; `soles` at the angles if known)."""
+        qd = np.asarray(joint_velocities, dtype=float)
+        if qd.shape != (self.nj,) or not np.all(np.isfinite(qd)):
+            raise ValueError(f"joint velocities: expected {self.nj} finite rates, got shape {qd.shape}")
+        now = soles if soles is not None else self.soles(joint_positions)
+        ahead = self.soles(np.asarray(joint_positions, dtype=float) + RATE_STEP * qd)
+        return {foot: ((ahead[foot][0] - s) / RATE_STEP, pin.log3(ahead[foot][1] @ C.T) / RATE_STEP)
+                for foot, (s, C) in now.items()}
 
     def soles(self, joint_positions: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """foot -> (sole origin (3,) m, sole rotation (3, 3)) in the IMU frame at the joint angles

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from escher_core.state.estimator import BaseEstimate, BaseStateEstimator
+from escher_core.state.imu_watch import ImuWatch
 
 
 class RobotView:
@@ -25,6 +26,7 @@ class RobotView:
         if tuple(hardware.world.joint_names) != tuple(self.estimator.kin.model.joint_names):
             raise ValueError("hardware and estimator model disagree on the joint order")
         self.contact_set = None          # the motion manager's contact names, when there is one
+        self.imu_watch = ImuWatch(self.estimator.config.stale_after)   # as the state_estimator node
         self.estimate: BaseEstimate | None = None
         self.reading = None
         self._time: float | None = None
@@ -36,8 +38,10 @@ class RobotView:
             self._time = r.time
             self.reading = r
             fz = {side: float(r.ft[side][0][2]) for side in r.ft}
-            self.estimate = self.estimator.step(r.time, r.imu.specific_force, r.imu.angular_velocity,
-                                                r.joint_position, fz, self.contact_set)
+            f, w = r.imu.specific_force, r.imu.angular_velocity
+            stale = self.imu_watch.stale(r.time, f, w) and self.estimator.started
+            self.estimate = self.estimator.step(r.time, f, w, r.joint_position, fz, self.contact_set,
+                                                joint_velocities=r.joint_velocity, imu_stale=stale)
         return self.estimate
 
     def observe(self) -> tuple[np.ndarray, np.ndarray, float]:

@@ -4,6 +4,7 @@
     p = push("realistic", seed=7)                   # 40 N for 0.1 s on the pelvis
     h = hand_force("realistic", seed=7)             # 15 N on the box top (right palm)
     w = walk("realistic", seed=7)                   # 2 m forward: the base estimate's error
+    f = stale_imu("realistic", seed=7)              # the IMU frozen 2 s while standing (issue 18)
 
 Each run builds the world with the profile's model error and sensors (hardware_world), lets the
 estimator start in the joint hold, hands over to the MomentumController fed by RobotView, and
@@ -11,12 +12,15 @@ measures against the simulator's truth (world.state(), world.ground_truth()): ev
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
+from escher_core import topics
 from escher_core.control import MomentumController
 from escher_core.control.sim_loop import ClosedLoop
+from escher_core.faults import SensorFaults, check_fault
 from escher_core.model import names
 from escher_core.rotations import quat_to_matrix
 from escher_core.sim.hardware import hardware_world
@@ -62,6 +66,16 @@ class WalkResult:
 
 
 @dataclass(frozen=True)
+class StaleImuResult:
+    fault_duration: float        # s the IMU repeated its last reading
+    position_error_max: float    # m, max |e| of the pelvis position estimate, fault and 1 s after
+    tilt_error_max: float        # rad
+    velocity_error_max: float    # m/s, max |v_est - v_true| (pelvis frame)
+    pelvis_drop: float           # m, true pelvis height at the fault's start minus its minimum
+    fallbacks: int
+
+
+@dataclass(frozen=True)
 class HandResult:
     normal_min: float            # N, true palm normal force, over 0.5 s after 1 s of settling
     normal_max: float
@@ -69,17 +83,37 @@ class HandResult:
     fallbacks: int
 
 
-def _loop(scenario: str, profile, seed: int | None, posture: str | None = None):
+def _loop(scenario: str, profile, seed: int | None, posture: str | None = None,
+          faults: SensorFaults | None = None):
     world, hw, _ = hardware_world(scenario, profile, seed)
     ctrl = MomentumController()
     if posture is not None:
         world.reset(posture)
         ctrl.set_posture_reference(posture)
-    view = RobotView(hw)
+    view = RobotView(hw if faults is None else FaultedSensors(hw, faults))
     loop = ClosedLoop(world, ctrl, hold_target=posture, observer=view)
     loop.hold(HOLD)
     loop.handover()
     return loop, view
+
+
+class FaultedSensors:
+    """The stand-in's readings through escher_core.faults (as the comms manager publishes them):
+    a frozen IMU repeats its reading; a dropped one is held from the previous (the hold rule)."""
+
+    def __init__(self, hardware, faults: SensorFaults):
+        self.hardware, self.world, self.faults = hardware, hardware.world, faults
+        self._imu = None
+
+    def read(self):
+        r = self.hardware.read()
+        imu = r.imu
+        values = self.faults.apply(topics.IMU, r.time, np.concatenate([imu.specific_force, imu.angular_velocity,
+                                                                       imu.orientation]))
+        if values is not None:
+            self._imu = dataclasses.replace(imu, specific_force=values[0:3], angular_velocity=values[3:6],
+                                            orientation=values[6:10])
+        return dataclasses.replace(r, imu=self._imu if self._imu is not None else imu)
 
 
 def base_errors(world, estimate) -> tuple[np.ndarray, float, float, np.ndarray]:
@@ -169,3 +203,24 @@ def walk(profile="realistic", seed: int | None = None, stand_first: float = 0.3)
     return WalkResult(r.distance_m, r.finished, r.fell, e0, float(np.linalg.norm(dp)), dy,
                       float(np.max(np.abs(yaw))), float(np.sqrt((np.array(vel) ** 2).sum(axis=1).mean())),
                       loop.fallbacks)
+
+
+def stale_imu(profile="realistic", seed: int | None = None, duration: float = 2.0, kind: str = "frozen") -> StaleImuResult:
+    """Standing on the estimate, the IMU `kind` (frozen: its last reading repeated; silent: held
+    from its last message) for `duration` s from 0.3 s after the handover; the base estimate's
+    errors over the fault and 1 s after it, and the true pelvis drop."""
+    faults = SensorFaults()
+    loop, view = _loop("standing", profile, seed, faults=faults)
+    world = loop.world
+    start = world.time + 0.3
+    faults.add(check_fault(kind, topics.IMU, start, duration))
+    loop.run(0.3)
+    z0 = float(world.state().q[2])
+    pos, tilt, vel, z = [], [], [], []
+
+    def on_tick(k, res):
+        dp, dt_, _, dv = base_errors(world, view.estimate)
+        pos.append(float(np.linalg.norm(dp))), tilt.append(dt_), vel.append(float(np.linalg.norm(dv)))
+        z.append(float(world.state().q[2]))
+    loop.run(duration + 1.0, on_tick=on_tick)
+    return StaleImuResult(duration, max(pos), max(tilt), max(vel), z0 - min(z), loop.fallbacks)
