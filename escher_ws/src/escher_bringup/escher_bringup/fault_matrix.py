@@ -154,17 +154,7 @@ class FaultMatrix:
         c = self.client
         if not c.spin_until(lambda: c.motion_state is not None, 180):
             raise MatrixError(f"no {topics.MOTION_STATE} within 180 s")
-        for behavior in ("stand", "stand_manipulate"):
-            c.request_behavior(behavior)
-            c.wait_sim(1.5)
-        c.hand_to_box()
-        c.wait_sim(1.0)
-        res = c.set_contact(HAND, True, NORMAL_FORCE)
-        if not res.success:
-            raise MatrixError(f"set_contact {HAND}: {res.message}")
-        if not c.wait_behavior("multi_contact", 60):
-            raise MatrixError("the motion manager did not enter multi_contact")
-        c.wait_sim(2.5)
+        c.load_hand_on_box(NORMAL_FORCE, say=self.say, hand=HAND)    # GraphError if a stage is refused
         if not c.spin_until(lambda: self.watch.height is not None and self.watch.palm is not None, 30):
             raise MatrixError("no ground truth of the pelvis and the palm within 30 s")
 

@@ -75,9 +75,9 @@ class StateEstimatorNode(Node):
         # a lost or silent sensor message is filled from its topic's previous one once every topic
         # the sample has got is newer (issue 18: in lockstep nothing newer comes while it waits)
         self.samples = StampGroups(self.roles.values(), HORIZON_NS, hold="sample")
-        self.stale_after_ns = int(p["stale_after"] * 1e9)
+        self.stale_after_ns = int(self.estimator.config.stale_after * 1e9)
         self.topic_of = {role: topic for topic, role in self.roles.items()}
-        self.imu_watch = ImuWatch(p["stale_after"])   # a frozen or silent IMU repeats one reading
+        self.imu_watch = ImuWatch(self.estimator.config.stale_after)   # a frozen or silent IMU repeats one reading
         self.throttle = LogThrottle(0.5)               # s of sim time between two warnings of one kind
         self.pub_odom = self.create_publisher(Odometry, topics.ODOMETRY, ODOM_QOS)
         self.msg = Odometry(header=Header(frame_id=names.WORLD_FRAME), child_frame_id=names.BASE_FRAME)
